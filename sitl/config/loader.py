@@ -1,0 +1,160 @@
+"""The only YAML reader: vehicle files → :class:`VehicleConfig`.
+
+A vehicle is named by a path (``my_quad.yaml``) or by the name of a shipped file
+(``default``, ``thesis``; see ``sitl/config/vehicles/``).  A file may start from
+another with ``base: <name or path>`` and override any keys; the merged result
+is validated strictly (see :mod:`sitl.config.schema`), and every problem is
+reported with the file and the dotted key path.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sitl.config.schema import VEHICLE_SCHEMA, deep_merge, validate
+from sitl.errors import ConfigError
+from sitl.physics.battery import BatteryParams
+from sitl.physics.params import (
+    AeroParams,
+    FrameParams,
+    LauncherParams,
+    RocketParams,
+    RotorParams,
+    VehicleParams,
+)
+
+VEHICLES_DIR = Path(__file__).with_name("vehicles")
+
+
+@dataclass(frozen=True)
+class VehicleConfig:
+    """A validated vehicle: its physics and its autopilot parameter overrides."""
+
+    name: str
+    source: str
+    description: str
+    vehicle: VehicleParams
+    param_overrides: dict[str, float] = field(default_factory=dict)
+
+
+def shipped_vehicles() -> list[str]:
+    """Names of the vehicle files shipped with the package."""
+    return sorted(p.stem for p in VEHICLES_DIR.glob("*.yaml"))
+
+
+def resolve_vehicle_path(name_or_path: str | Path, relative_to: Path | None = None) -> Path:
+    """A shipped vehicle name or a file path → an existing path (or ConfigError)."""
+    text = str(name_or_path)
+    candidates = []
+    if relative_to is not None and not Path(text).is_absolute():
+        candidates.append(relative_to / text)
+    candidates.append(Path(text))
+    if "/" not in text and not text.endswith((".yaml", ".yml")):
+        candidates.append(VEHICLES_DIR / f"{text}.yaml")
+    elif "/" not in text:
+        candidates.append(VEHICLES_DIR / text)
+    for c in candidates:
+        if c.is_file():
+            return c
+    raise ConfigError(text, [f"no such vehicle file (shipped vehicles: {', '.join(shipped_vehicles())})"])
+
+
+def _read_yaml(path: Path) -> dict[str, Any]:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ConfigError(str(path), [f"cannot read: {exc.strerror}"]) from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f"line {mark.line + 1}, column {mark.column + 1}: " if mark else ""
+        raise ConfigError(str(path), [f"{where}not valid YAML ({getattr(exc, 'problem', exc)})"]) from None
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ConfigError(str(path), ["(top level): expected a mapping of keys"])
+    return data
+
+
+def _load_merged(path: Path, seen: tuple[Path, ...] = ()) -> dict[str, Any]:
+    resolved = path.resolve()
+    if resolved in seen:
+        chain = " -> ".join(str(p) for p in (*seen, resolved))
+        raise ConfigError(str(path), [f"base: files include each other ({chain})"])
+    data = _read_yaml(path)
+    base = data.get("base")
+    if base:
+        if not isinstance(base, str):
+            raise ConfigError(str(path), [f"base: expected a vehicle name or path, got {base!r}"])
+        base_path = resolve_vehicle_path(base, relative_to=path.parent)
+        merged = deep_merge(_load_merged(base_path, (*seen, resolved)), data)
+        merged.pop("base", None)
+        # The derived file's identity is its own, never inherited.
+        for key in ("name", "description"):
+            if key not in data:
+                merged.pop(key, None)
+        return merged
+    return data
+
+
+def load_vehicle(name_or_path: str | Path = "default") -> VehicleConfig:
+    """Load, merge and validate a vehicle file; raise :class:`ConfigError` if it is wrong."""
+    path = resolve_vehicle_path(name_or_path)
+    values, problems = validate(_load_merged(path), VEHICLE_SCHEMA)
+    if problems:
+        raise ConfigError(str(path), problems)
+    return _build(values, str(path))
+
+
+def _build(v: dict[str, Any], source: str) -> VehicleConfig:
+    q, rot, rk, la, bat, env = (v["quadcopter"], v["rotor"], v["rocket"], v["launcher"],
+                                v["battery"], v["environment"])
+    i = q["inertia_kgm2"]
+    inertia = ((i["xx"], i["xy"], i["xz"]), (i["xy"], i["yy"], i["yz"]), (i["xz"], i["yz"], i["zz"]))
+    problems = []
+    if not _positive_definite(inertia):
+        problems.append("quadcopter.inertia_kgm2: not positive definite")
+    aero = v.get("aero") or {}
+    rec = la["recoil"]
+    params = VehicleParams(
+        quad_mass_kg=q["mass_kg"],
+        quad_inertia_kgm2=inertia,
+        frame=FrameParams(q["arm_length_m"]),
+        rotor=RotorParams(rot["thrust_coeff_n_per_radps2"], rot["torque_coeff_nm_per_radps2"],
+                          rot["time_constant_s"], rot["max_speed_radps"]),
+        rocket=RocketParams(rk["mass_kg"], rk["length_m"], rk["drag_area_m2"]),
+        launcher=LauncherParams(la["mount_frd_m"], la["elevation_deg"], rec["model"],
+                                rec["recoil_fraction"], rec["pulse_duration_s"], rec["thesis_window_s"]),
+        aero=AeroParams(aero.get("linear_drag_frd_n_per_mps", (0.0, 0.0, 0.0)),
+                        aero.get("quadratic_drag_frd_n_per_mps2", (0.0, 0.0, 0.0)),
+                        env["wind_ned_mps"]),
+        battery=BatteryParams(bat["cells"], bat["capacity_mah"], bat["internal_resistance_ohm"],
+                              bat["power_efficiency"], bat["avionics_current_a"]),
+        gravity_mps2=env["gravity_mps2"],
+        air_density_kgm3=env["air_density_kgm3"],
+        crash_speed_mps=q["crash_speed_mps"],
+    )
+    total_thrust = 4.0 * params.rotor.max_thrust_n
+    weight = (params.quad_mass_kg + params.rocket.mass_kg) * params.gravity_mps2
+    if total_thrust <= weight:
+        problems.append(
+            f"rotor: full thrust {total_thrust:.1f} N cannot lift the loaded vehicle "
+            f"({weight:.1f} N); raise rotor.max_speed_radps or rotor.thrust_coeff_n_per_radps2")
+    if problems:
+        raise ConfigError(source, problems)
+    return VehicleConfig(v["name"], source, v["description"], params, dict(v["params"] or {}))
+
+
+def _positive_definite(m: tuple[tuple[float, float, float], ...]) -> bool:
+    """Sylvester's criterion on a symmetric 3×3 matrix."""
+    (a, b, c), (_, e, f), (_, _, i) = m
+    d1 = a
+    d2 = a * e - b * b
+    d3 = a * (e * i - f * f) - b * (b * i - f * c) + c * (b * f - e * c)
+    return d1 > 0 and d2 > 0 and d3 > 0 and all(math.isfinite(x) for x in (d1, d2, d3))

@@ -1,0 +1,1 @@
+"""Dependency-free vocabulary shared by all layers: frames and geodesy."""

@@ -1,0 +1,196 @@
+"""The quadcopter model: a pure function from actuator inputs to a new state.
+
+Like ArduPilot SITL's ``Aircraft::update(input)``, :func:`step` takes the state,
+the motor throttles and a time step and returns the next state.  It never sees
+a socket, a clock, a configuration file or a random number generator.
+
+One step:
+
+1. throttles (0..1 per motor) become commanded rotor speeds ``throttle · ω_max``
+   (so thrust grows with throttle², like an ESC with a speed governor);
+2. the rotor speeds follow their lag exactly; RK4 samples the resulting wrench
+   at the start, middle and end of the step;
+3. ground contact: the vehicle rests on the ground plane (``down = 0``) while the
+   thrust cannot lift it, and never sinks through it;
+4. a non-finite result is refused: the old state is returned with
+   :attr:`StepStatus.NONFINITE`, so nobody ever sees NaN telemetry.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, replace
+from typing import Sequence
+
+from sitl.core.frames import Quat, Vec3, euler_from_quat, quat_from_euler
+from sitl.physics.integrators import renormalize_quaternion, rk4_step
+from sitl.physics.params import MassProperties, VehicleParams
+from sitl.physics.rigid_body import BodyConstants, derivative
+from sitl.physics.rotors import Rotor4, RotorSet, motor_lag
+
+
+@dataclass(frozen=True, slots=True)
+class VehicleState:
+    """The physical state of the (quadcopter + rocket) body.
+
+    Positions and velocities are those of the current centre of mass, NED, from
+    home; the ground is at ``down = 0``.
+    """
+
+    pos_ned_m: Vec3 = (0.0, 0.0, 0.0)
+    vel_ned_mps: Vec3 = (0.0, 0.0, 0.0)
+    q_wxyz: Quat = (1.0, 0.0, 0.0, 0.0)
+    omega_frd_radps: Vec3 = (0.0, 0.0, 0.0)
+    rotor_radps: Rotor4 = (0.0, 0.0, 0.0, 0.0)
+    landed: bool = False
+
+    def euler_rad(self) -> Vec3:
+        """(roll, pitch, yaw) in radians, Z-Y-X, derived for telemetry."""
+        return euler_from_quat(self.q_wxyz)
+
+    @property
+    def altitude_m(self) -> float:
+        """Height above home (m, up positive)."""
+        return -self.pos_ned_m[2]
+
+    def as_x13(self) -> tuple[float, ...]:
+        """The 13-element rigid-body vector of :mod:`sitl.physics.rigid_body`."""
+        return (*self.pos_ned_m, *self.vel_ned_mps, *self.q_wxyz, *self.omega_frd_radps)
+
+    @classmethod
+    def from_x13(cls, x: Sequence[float], rotor_radps: Rotor4, landed: bool = False) -> "VehicleState":
+        """Inverse of :meth:`as_x13`."""
+        return cls(
+            (x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
+            (x[10], x[11], x[12]), rotor_radps, landed,
+        )
+
+    def is_finite(self) -> bool:
+        """True when every number in the state is finite."""
+        return math.isfinite(sum(self.as_x13()) + sum(self.rotor_radps))
+
+
+@dataclass(frozen=True, slots=True)
+class ExternalWrench:
+    """A force and torque beside the rotors', constant over a step (FRD, about the CoM)."""
+
+    force_frd_n: Vec3 = (0.0, 0.0, 0.0)
+    torque_frd_nm: Vec3 = (0.0, 0.0, 0.0)
+
+
+class StepStatus(enum.Enum):
+    """How a physics step ended."""
+
+    OK = "ok"
+    NONFINITE = "non-finite state"
+
+
+@dataclass(frozen=True, slots=True)
+class StepResult:
+    """A new state and what happened during the step."""
+
+    state: VehicleState
+    status: StepStatus = StepStatus.OK
+    #: vertical speed (m/s, down positive) at the moment of touchdown, if any.
+    touchdown_speed_mps: float | None = None
+
+
+@dataclass(frozen=True, slots=True)
+class QuadModel:
+    """The constants of one mass configuration (rocket loaded or not).
+
+    Built by :meth:`create` from :class:`VehicleParams`; rebuilt when the rocket
+    leaves, because mass, centre of mass, inertia and lever arms all change.
+    """
+
+    params: VehicleParams
+    mass: MassProperties
+    body: BodyConstants
+    rotors: RotorSet
+
+    @classmethod
+    def create(cls, params: VehicleParams, rocket_loaded: bool) -> "QuadModel":
+        """The model of ``params`` with or without its rocket."""
+        mass = params.mass_properties(rocket_loaded)
+        body = BodyConstants.create(mass.mass_kg, mass.inertia_kgm2, params.gravity_mps2, params.aero)
+        return cls(params, mass, body, RotorSet.create(params.frame, params.rotor, mass.com_frd_m))
+
+    @property
+    def weight_n(self) -> float:
+        """m g (N)."""
+        return self.mass.mass_kg * self.params.gravity_mps2
+
+    def hover_rotor_speeds(self) -> Rotor4:
+        """Rotor speeds (rad/s) whose thrust balances the weight with zero torque."""
+        return self.rotors.speeds_for(self.weight_n, (0.0, 0.0, 0.0))
+
+    def hover_throttles(self) -> Rotor4:
+        """Throttles (0..1) that hold :meth:`hover_rotor_speeds` at steady state."""
+        m = self.rotors.max_speed_radps
+        return tuple(w / m for w in self.hover_rotor_speeds())  # type: ignore[return-value]
+
+
+def commanded_speeds(throttle: Sequence[float], max_speed_radps: float) -> Rotor4:
+    """Throttles clamped to [0, 1] (a non-finite one counts as 0) → speeds (rad/s)."""
+    # ``not t > 0`` is also true for NaN.
+    return tuple([0.0 if not t > 0.0 else (max_speed_radps if t > 1.0 else t * max_speed_radps)
+                  for t in throttle])  # type: ignore[return-value]
+
+
+def _add(w: tuple[Vec3, Vec3], ext: ExternalWrench) -> tuple[Vec3, Vec3]:
+    (f, t), ef, et = w, ext.force_frd_n, ext.torque_frd_nm
+    return ((f[0] + ef[0], f[1] + ef[1], f[2] + ef[2]), (t[0] + et[0], t[1] + et[1], t[2] + et[2]))
+
+
+def level_attitude(q_wxyz: Quat) -> Quat:
+    """The attitude with roll and pitch removed, yaw kept."""
+    return quat_from_euler(0.0, 0.0, euler_from_quat(q_wxyz)[2])
+
+
+def step(state: VehicleState, throttle: Sequence[float], dt_s: float, model: QuadModel,
+         external: ExternalWrench | None = None) -> StepResult:
+    """Advance the vehicle by ``dt_s`` seconds under motor ``throttle`` (4 values, 0..1)."""
+    rotors = model.rotors
+    cmd = commanded_speeds(throttle, rotors.max_speed_radps)
+    half = math.exp(-0.5 * dt_s / rotors.time_constant_s)
+    w0 = state.rotor_radps
+    w_mid = motor_lag(w0, cmd, half)
+    w_end = motor_lag(w0, cmd, half * half)
+    wrench_end = rotors.wrench(w_end) if external is None else _add(rotors.wrench(w_end), external)
+
+    if state.landed and not _can_lift(state.q_wxyz, wrench_end[0], model.weight_n):
+        # Resting on the ground: only the rotors move.
+        return StepResult(replace(state, rotor_radps=w_end))
+
+    if external is None:
+        wrench_start, wrench_mid = rotors.wrench(w0), rotors.wrench(w_mid)
+    else:
+        wrench_start = _add(rotors.wrench(w0), external)
+        wrench_mid = _add(rotors.wrench(w_mid), external)
+    x = rk4_step(derivative, state.as_x13(), dt_s, wrench_start, wrench_mid, wrench_end, model.body)
+    renormalize_quaternion(x)
+    if not math.isfinite(sum(x)):
+        return StepResult(state, StepStatus.NONFINITE)
+    new = VehicleState.from_x13(x, w_end, landed=False)
+    if new.pos_ned_m[2] >= 0.0:
+        return _touch_ground(new, state)
+    return StepResult(new)
+
+
+def _can_lift(q: Quat, force_frd_n: Vec3, weight_n: float) -> bool:
+    """True when the upward component of the body force exceeds the weight."""
+    w, qx, qy, qz = q
+    f_down = (2 * (qx * qz - w * qy) * force_frd_n[0] + 2 * (qy * qz + w * qx) * force_frd_n[1]
+              + (1 - 2 * (qx * qx + qy * qy)) * force_frd_n[2])
+    return -f_down > weight_n
+
+
+def _touch_ground(new: VehicleState, old: VehicleState) -> StepResult:
+    """Put a vehicle that reached the ground plane at rest on it."""
+    touchdown = None if old.landed else max(new.vel_ned_mps[2], 0.0)
+    rest = VehicleState(
+        (new.pos_ned_m[0], new.pos_ned_m[1], 0.0), (0.0, 0.0, 0.0),
+        level_attitude(new.q_wxyz), (0.0, 0.0, 0.0), new.rotor_radps, landed=True,
+    )
+    return StepResult(rest, StepStatus.OK, touchdown)

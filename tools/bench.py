@@ -1,0 +1,98 @@
+#!/usr/bin/env python3
+"""Benchmark the simulator, and RotorPy beside it when it is installed.
+
+Measures (all in one run, so ratios compare like with like on a shared machine):
+
+* ``physics``: rigid body + rotors + RK4 at 1 kHz hovering on constant motor
+  commands: µs per step and real-time factor (best of several runs);
+* ``rotorpy``: RotorPy's ``Multirotor`` + ``SE3Control`` hovering at 1 kHz for
+  the same simulated time, when ``import rotorpy`` works (``pip install rotorpy``).
+
+``--json`` prints one JSON object on the last line.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import sys
+import time
+
+from sitl.config import load_vehicle
+from sitl.physics.model import QuadModel, VehicleState, step
+
+
+def bench_physics(sim_s: float, repeats: int) -> dict[str, float]:
+    """Physics alone, hovering on constant commands at 1 kHz."""
+    vehicle = load_vehicle("default").vehicle
+    model = QuadModel.create(vehicle, True)
+    throttle = model.hover_throttles()
+    n = int(sim_s * 1000)
+    best = float("inf")
+    for _ in range(repeats):
+        s = VehicleState(pos_ned_m=(0.0, 0.0, -50.0), rotor_radps=model.hover_rotor_speeds())
+        t0 = time.perf_counter()
+        for _ in range(n):
+            s = step(s, throttle, 0.001, model).state
+        best = min(best, time.perf_counter() - t0)
+    us = best / n * 1e6
+    return {"physics_us_per_step": round(us, 3), "physics_rtf": round(1000.0 / us, 2)}
+
+
+def bench_rotorpy(sim_s: float) -> dict[str, float] | None:
+    """RotorPy 3.0 Multirotor + SE3Control hovering at 1 kHz, or None if absent."""
+    try:
+        import numpy as np
+        from rotorpy.controllers.quadrotor_control import SE3Control
+        from rotorpy.vehicles.hummingbird_params import quad_params
+        from rotorpy.vehicles.multirotor import Multirotor
+    except ImportError:
+        return None
+    vehicle = Multirotor(quad_params)
+    controller = SE3Control(quad_params)
+    state = vehicle.initial_state
+    hover = {"x": np.zeros(3), "x_dot": np.zeros(3), "x_ddot": np.zeros(3),
+             "x_dddot": np.zeros(3), "x_ddddot": np.zeros(3), "yaw": 0.0, "yaw_dot": 0.0}
+    n = int(sim_s * 1000)
+    t0 = time.perf_counter()
+    for i in range(n):
+        control = controller.update(i * 0.001, state, hover)
+        state = vehicle.step(state, control, 0.001)
+    wall = time.perf_counter() - t0
+    return {"rotorpy_rtf": round(sim_s / wall, 3), "rotorpy_us_per_step": round(wall / n * 1e6, 1)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--json", action="store_true", help="print one JSON object on the last line")
+    ap.add_argument("--sim-seconds", type=float, default=5.0,
+                    help="simulated seconds per physics run (default 5)")
+    ap.add_argument("--repeats", type=int, default=5, help="physics runs; the best counts (default 5)")
+    ap.add_argument("--rotorpy-seconds", type=float, default=2.0,
+                    help="simulated seconds for RotorPy (default 2)")
+    ap.add_argument("--no-rotorpy", action="store_true", help="skip the RotorPy comparison")
+    args = ap.parse_args(argv)
+    if args.sim_seconds <= 0 or args.repeats < 1 or args.rotorpy_seconds <= 0:
+        ap.error("durations must be positive and --repeats at least 1")
+
+    out: dict[str, object] = {"python": platform.python_version(), "machine": platform.machine()}
+    print(f"physics alone, 1 kHz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...", flush=True)
+    out.update(bench_physics(args.sim_seconds, args.repeats))
+    print(f"  {out['physics_us_per_step']} µs/step, {out['physics_rtf']}x real time")
+    if not args.no_rotorpy:
+        print(f"RotorPy Multirotor + SE3Control, 1 kHz, {args.rotorpy_seconds:g} s simulated ...", flush=True)
+        rp = bench_rotorpy(args.rotorpy_seconds)
+        if rp is None:
+            print("  rotorpy is not installed (pip install rotorpy); skipped")
+        else:
+            out.update(rp)
+            out["physics_vs_rotorpy"] = round(float(out["physics_rtf"]) / rp["rotorpy_rtf"], 1)
+            print(f"  {rp['rotorpy_rtf']}x real time; ours is {out['physics_vs_rotorpy']}x faster")
+    if args.json:
+        print(json.dumps(out))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
