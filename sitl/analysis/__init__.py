@@ -1,0 +1,1 @@
+"""Library code behind the tools: bisection, reproduction of the study, link clients."""

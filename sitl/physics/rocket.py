@@ -1,0 +1,57 @@
+"""The rocket after launch: a point mass under gravity and optional quadratic drag.
+
+The study neglects the rocket's own propulsion after it leaves the launcher
+(section 3.2.1), so it flies ballistically until it reaches the ground plane;
+the impact point is interpolated inside the last step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from sitl.core.frames import Vec3
+
+
+@dataclass(frozen=True, slots=True)
+class RocketState:
+    """Position and velocity of the rocket's centre of mass (NED, from home)."""
+
+    pos_ned_m: Vec3
+    vel_ned_mps: Vec3
+    in_flight: bool = True
+
+
+def _accel(vel: Vec3, k: float, g: float) -> Vec3:
+    """Gravity plus drag ``−k |v| v`` with ``k = ½ ρ C_d A / m``."""
+    if k == 0.0:
+        return (0.0, 0.0, g)
+    s = math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2)
+    return (-k * s * vel[0], -k * s * vel[1], g - k * s * vel[2])
+
+
+def rocket_step(state: RocketState, dt_s: float, mass_kg: float, drag_area_m2: float,
+                air_density_kgm3: float, gravity_mps2: float) -> RocketState:
+    """Advance the rocket by ``dt_s`` (RK4 on position and velocity)."""
+    if not state.in_flight:
+        return state
+    k = 0.5 * air_density_kgm3 * drag_area_m2 / mass_kg
+    p, v = state.pos_ned_m, state.vel_ned_mps
+
+    def f(pos: Vec3, vel: Vec3) -> tuple[Vec3, Vec3]:
+        return vel, _accel(vel, k, gravity_mps2)
+
+    h = 0.5 * dt_s
+    k1p, k1v = f(p, v)
+    k2p, k2v = f(tuple(a + h * b for a, b in zip(p, k1p)), tuple(a + h * b for a, b in zip(v, k1v)))
+    k3p, k3v = f(tuple(a + h * b for a, b in zip(p, k2p)), tuple(a + h * b for a, b in zip(v, k2v)))
+    k4p, k4v = f(tuple(a + dt_s * b for a, b in zip(p, k3p)), tuple(a + dt_s * b for a, b in zip(v, k3v)))
+    s = dt_s / 6.0
+    p1 = tuple(a + s * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(p, k1p, k2p, k3p, k4p))
+    v1 = tuple(a + s * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(v, k1v, k2v, k3v, k4v))
+    if p1[2] >= 0.0:
+        # Ground: interpolate the crossing of down = 0 inside the step.
+        frac = p[2] / (p[2] - p1[2]) if p1[2] != p[2] else 1.0
+        impact = tuple(a + frac * (b - a) for a, b in zip(p, p1))
+        return RocketState((impact[0], impact[1], 0.0), v1, in_flight=False)  # type: ignore[arg-type]
+    return RocketState(p1, v1)  # type: ignore[arg-type]

@@ -1,0 +1,155 @@
+"""The launch report: what the launch did to the quadcopter, measured as it flies on.
+
+:class:`LaunchMonitor` watches the state after a launch and fills a
+:class:`LaunchReport`: recoil velocity, pitch excursion, altitude loss, drift,
+recovery time and the rocket's impact point.  It is bookkeeping over states the
+simulation already has; it changes nothing.
+
+Recovery (the autopilot's job, BRIEF §3): the vehicle is back within
+``RECOVERY_RADIUS_M`` horizontally and ``RECOVERY_ALT_M`` vertically of the
+pre-launch point, slower than ``RECOVERY_SPEED_MPS`` and tilted less than
+``RECOVERY_TILT_DEG``, continuously for ``RECOVERY_HOLD_S``.  The recovery
+time is measured from the launch to the start of that hold.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+from sitl.core.frames import Vec3, euler_from_quat, ned_to_body
+from sitl.physics.launch import Separation
+from sitl.physics.model import VehicleState
+from sitl.physics.rocket import RocketState
+
+RECOVERY_RADIUS_M = 1.0
+RECOVERY_ALT_M = 0.5
+RECOVERY_SPEED_MPS = 0.5
+RECOVERY_TILT_DEG = 5.0
+RECOVERY_HOLD_S = 1.0
+#: stop watching this long after the launch if nothing else ended the report
+OBSERVATION_LIMIT_S = 120.0
+
+
+@dataclass
+class LaunchReport:
+    """Figures of one launch (SI units; angles in degrees)."""
+
+    t_launch_s: float
+    rocket_speed_mps: float
+    model: str
+    recoil_fraction: float
+    pulse_duration_s: float
+    launch_pos_ned_m: Vec3
+    launch_altitude_m: float
+    recoil_velocity_ned_mps: Vec3
+    recoil_velocity_frd_mps: Vec3
+    quad_speed_mps: float
+    launcher_impulse_ns: float
+    exhaust_impulse_ns: float
+    open_loop_s: float
+    max_pitch_excursion_deg: float = 0.0
+    max_tilt_deg: float = 0.0
+    max_altitude_loss_m: float = 0.0
+    max_drift_m: float = 0.0
+    recovery_time_s: float | None = None
+    ground_contact_s: float | None = None
+    touchdown_speed_mps: float | None = None
+    crashed: bool = False
+    rocket_impact_ned_m: Vec3 | None = None
+    rocket_flight_time_s: float | None = None
+    rocket_range_m: float | None = None
+    complete: bool = False
+    notes: list[str] = field(default_factory=list)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Plain data, for JSON."""
+        return asdict(self)
+
+    def summary(self) -> str:
+        """One human line."""
+        parts = [f"launch {self.rocket_speed_mps:.2f} m/s ({self.model})",
+                 f"recoil {math.hypot(*self.recoil_velocity_ned_mps[:2]):.2f} m/s",
+                 f"pitch {self.max_pitch_excursion_deg:.1f} deg",
+                 f"alt loss {self.max_altitude_loss_m:.2f} m",
+                 f"drift {self.max_drift_m:.2f} m"]
+        if self.recovery_time_s is not None:
+            parts.append(f"recovered {self.recovery_time_s:.2f} s")
+        if self.ground_contact_s is not None:
+            parts.append(f"hit ground at {self.ground_contact_s:.2f} s"
+                         + (" (crash)" if self.crashed else ""))
+        if self.rocket_range_m is not None:
+            parts.append(f"rocket range {self.rocket_range_m:.0f} m")
+        return ", ".join(parts)
+
+
+class LaunchMonitor:
+    """Fills a :class:`LaunchReport` from the states after a launch."""
+
+    def __init__(self, t_us: int, rocket_speed_mps: float, before: VehicleState,
+                 sep: Separation) -> None:
+        self.t0_us = t_us
+        self._pitch0 = euler_from_quat(before.q_wxyz)[1]
+        self._pos0 = before.pos_ned_m
+        s = sep.settings
+        self.report = LaunchReport(
+            t_us * 1e-6, rocket_speed_mps, s.model, s.recoil_fraction, s.pulse_duration_s,
+            before.pos_ned_m, before.altitude_m, sep.recoil_velocity_ned_mps,
+            ned_to_body(before.q_wxyz, sep.recoil_velocity_ned_mps), sep.quad_speed_mps,
+            sep.launcher_impulse_ns, sep.exhaust_impulse_ns, sep.hold_us * 1e-6)
+        self._hold_start_us: int | None = None
+        self._vehicle_done = False
+        self._rocket_done = False
+
+    def update(self, t_us: int, state: VehicleState, rocket: RocketState | None,
+               touchdown_speed_mps: float | None, crash_speed_mps: float) -> None:
+        """Account for the state at ``t_us`` (call once per physics step)."""
+        r = self.report
+        if r.complete:
+            return
+        elapsed_s = (t_us - self.t0_us) * 1e-6
+        if not self._vehicle_done:
+            self._track_vehicle(t_us, elapsed_s, state, touchdown_speed_mps, crash_speed_mps)
+        if rocket is not None and not self._rocket_done and not rocket.in_flight:
+            self._rocket_done = True
+            r.rocket_impact_ned_m = rocket.pos_ned_m
+            r.rocket_flight_time_s = elapsed_s
+            r.rocket_range_m = math.hypot(rocket.pos_ned_m[0] - self._pos0[0],
+                                          rocket.pos_ned_m[1] - self._pos0[1])
+        if elapsed_s > OBSERVATION_LIMIT_S:
+            if not self._vehicle_done:
+                r.notes.append(f"not recovered within {OBSERVATION_LIMIT_S:g} s")
+            self._vehicle_done = self._rocket_done = True
+        r.complete = self._vehicle_done and (self._rocket_done or rocket is None)
+
+    def _track_vehicle(self, t_us: int, elapsed_s: float, state: VehicleState,
+                       touchdown_speed_mps: float | None, crash_speed_mps: float) -> None:
+        r = self.report
+        roll, pitch, _ = euler_from_quat(state.q_wxyz)
+        r.max_pitch_excursion_deg = max(r.max_pitch_excursion_deg, math.degrees(abs(pitch - self._pitch0)))
+        tilt = math.degrees(math.acos(max(-1.0, min(1.0, math.cos(roll) * math.cos(pitch)))))
+        r.max_tilt_deg = max(r.max_tilt_deg, tilt)
+        dn, de = state.pos_ned_m[0] - self._pos0[0], state.pos_ned_m[1] - self._pos0[1]
+        drift = math.hypot(dn, de)
+        r.max_drift_m = max(r.max_drift_m, drift)
+        alt_err = state.altitude_m - r.launch_altitude_m
+        r.max_altitude_loss_m = max(r.max_altitude_loss_m, -alt_err)
+        if touchdown_speed_mps is not None or state.landed:
+            r.ground_contact_s = elapsed_s
+            r.touchdown_speed_mps = touchdown_speed_mps or 0.0
+            r.crashed = (touchdown_speed_mps or 0.0) > crash_speed_mps
+            r.notes.append("the vehicle reached the ground before it recovered"
+                           + (f" ({r.touchdown_speed_mps:.1f} m/s: a crash)" if r.crashed else ""))
+            self._vehicle_done = True
+            return
+        speed = math.sqrt(sum(v * v for v in state.vel_ned_mps))
+        inside = (drift <= RECOVERY_RADIUS_M and abs(alt_err) <= RECOVERY_ALT_M
+                  and speed <= RECOVERY_SPEED_MPS and tilt <= RECOVERY_TILT_DEG)
+        if not inside:
+            self._hold_start_us = None
+        elif self._hold_start_us is None:
+            self._hold_start_us = t_us
+        elif (t_us - self._hold_start_us) * 1e-6 >= RECOVERY_HOLD_S:
+            r.recovery_time_s = (self._hold_start_us - self.t0_us) * 1e-6
+            self._vehicle_done = True
