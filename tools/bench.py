@@ -5,6 +5,8 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
 
 * ``physics``: rigid body + rotors + RK4 at 1 kHz hovering on constant motor
   commands: µs per step and real-time factor (best of several runs);
+* ``loop``: physics 1 kHz + autopilot 400 Hz, socket-free, hovering at 50 m in
+  GUIDED (``loop_rtf``);
 * ``rotorpy``: RotorPy's ``Multirotor`` + ``SE3Control`` hovering at 1 kHz for
   the same simulated time, when ``import rotorpy`` works (``pip install rotorpy``).
 
@@ -21,6 +23,7 @@ import time
 
 from sitl.config import load_vehicle
 from sitl.physics.model import QuadModel, VehicleState, step
+from sitl.runtime.simulation import Simulation
 
 
 def bench_physics(sim_s: float, repeats: int) -> dict[str, float]:
@@ -38,6 +41,18 @@ def bench_physics(sim_s: float, repeats: int) -> dict[str, float]:
         best = min(best, time.perf_counter() - t0)
     us = best / n * 1e6
     return {"physics_us_per_step": round(us, 3), "physics_rtf": round(1000.0 / us, 2)}
+
+
+def bench_loop(sim_s: float, repeats: int) -> dict[str, float]:
+    """Physics + autopilot (the Simulation API), hovering in GUIDED at 50 m."""
+    vehicle = load_vehicle("default").vehicle
+    best = float("inf")
+    for _ in range(repeats):
+        sim = Simulation(vehicle, scenario="hover50")
+        t0 = time.perf_counter()
+        sim.run_for(sim_s)
+        best = min(best, time.perf_counter() - t0)
+    return {"loop_rtf": round(sim_s / best, 2), "loop_us_per_step": round(best / (sim_s * 1000) * 1e6, 3)}
 
 
 def bench_rotorpy(sim_s: float) -> dict[str, float] | None:
@@ -80,6 +95,10 @@ def main(argv: list[str] | None = None) -> int:
     print(f"physics alone, 1 kHz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...", flush=True)
     out.update(bench_physics(args.sim_seconds, args.repeats))
     print(f"  {out['physics_us_per_step']} µs/step, {out['physics_rtf']}x real time")
+    print(f"physics 1 kHz + autopilot 400 Hz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...",
+          flush=True)
+    out.update(bench_loop(args.sim_seconds, args.repeats))
+    print(f"  {out['loop_us_per_step']} µs/step, {out['loop_rtf']}x real time")
     if not args.no_rotorpy:
         print(f"RotorPy Multirotor + SE3Control, 1 kHz, {args.rotorpy_seconds:g} s simulated ...", flush=True)
         rp = bench_rotorpy(args.rotorpy_seconds)

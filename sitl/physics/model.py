@@ -24,10 +24,12 @@ from dataclasses import dataclass, replace
 from typing import Sequence
 
 from sitl.core.frames import Quat, Vec3, euler_from_quat, quat_from_euler
-from sitl.physics.integrators import renormalize_quaternion, rk4_step
+from sitl.physics import kernel
 from sitl.physics.params import MassProperties, VehicleParams
-from sitl.physics.rigid_body import BodyConstants, derivative
+from sitl.physics.rigid_body import BodyConstants
 from sitl.physics.rotors import Rotor4, RotorSet, motor_lag
+
+_NO_WRENCH = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True, slots=True)
@@ -108,13 +110,22 @@ class QuadModel:
     mass: MassProperties
     body: BodyConstants
     rotors: RotorSet
+    #: everything the step kernel needs, packed (see sitl.physics.kernel)
+    constants: tuple[float, ...]
 
     @classmethod
     def create(cls, params: VehicleParams, rocket_loaded: bool) -> "QuadModel":
         """The model of ``params`` with or without its rocket."""
         mass = params.mass_properties(rocket_loaded)
         body = BodyConstants.create(mass.mass_kg, mass.inertia_kgm2, params.gravity_mps2, params.aero)
-        return cls(params, mass, body, RotorSet.create(params.frame, params.rotor, mass.com_frd_m))
+        rotors = RotorSet.create(params.frame, params.rotor, mass.com_frd_m)
+        a = params.aero
+        constants = kernel.pack_constants(
+            body.inv_mass, body.gravity_mps2, body.inertia_kgm2, body.inertia_inv,
+            rotors.thrust_coeff, rotors.torque_coeff, rotors.time_constant_s,
+            rotors.arm_x_m, rotors.arm_y_m, rotors.yaw_factor, a.enabled,
+            a.linear_drag_frd_n_per_mps, a.quadratic_drag_frd_n_per_mps2, a.wind_ned_mps)
+        return cls(params, mass, body, rotors, constants)
 
     @property
     def weight_n(self) -> float:
@@ -138,11 +149,6 @@ def commanded_speeds(throttle: Sequence[float], max_speed_radps: float) -> Rotor
                   for t in throttle])  # type: ignore[return-value]
 
 
-def _add(w: tuple[Vec3, Vec3], ext: ExternalWrench) -> tuple[Vec3, Vec3]:
-    (f, t), ef, et = w, ext.force_frd_n, ext.torque_frd_nm
-    return ((f[0] + ef[0], f[1] + ef[1], f[2] + ef[2]), (t[0] + et[0], t[1] + et[1], t[2] + et[2]))
-
-
 def level_attitude(q_wxyz: Quat) -> Quat:
     """The attitude with roll and pitch removed, yaw kept."""
     return quat_from_euler(0.0, 0.0, euler_from_quat(q_wxyz)[2])
@@ -153,27 +159,19 @@ def step(state: VehicleState, throttle: Sequence[float], dt_s: float, model: Qua
     """Advance the vehicle by ``dt_s`` seconds under motor ``throttle`` (4 values, 0..1)."""
     rotors = model.rotors
     cmd = commanded_speeds(throttle, rotors.max_speed_radps)
-    half = math.exp(-0.5 * dt_s / rotors.time_constant_s)
-    w0 = state.rotor_radps
-    w_mid = motor_lag(w0, cmd, half)
-    w_end = motor_lag(w0, cmd, half * half)
-    wrench_end = rotors.wrench(w_end) if external is None else _add(rotors.wrench(w_end), external)
-
-    if state.landed and not _can_lift(state.q_wxyz, wrench_end[0], model.weight_n):
-        # Resting on the ground: only the rotors move.
-        return StepResult(replace(state, rotor_radps=w_end))
-
-    if external is None:
-        wrench_start, wrench_mid = rotors.wrench(w0), rotors.wrench(w_mid)
-    else:
-        wrench_start = _add(rotors.wrench(w0), external)
-        wrench_mid = _add(rotors.wrench(w_mid), external)
-    x = rk4_step(derivative, state.as_x13(), dt_s, wrench_start, wrench_mid, wrench_end, model.body)
-    renormalize_quaternion(x)
+    e = _NO_WRENCH if external is None else (*external.force_frd_n, *external.torque_frd_nm)
+    if state.landed:
+        w_end = motor_lag(state.rotor_radps, cmd, math.exp(-dt_s / rotors.time_constant_s))
+        force = rotors.wrench(w_end)[0]
+        if not _can_lift(state.q_wxyz, (force[0] + e[0], force[1] + e[1], force[2] + e[2]), model.weight_n):
+            # Resting on the ground: only the rotors move.
+            return StepResult(replace(state, rotor_radps=w_end))
+    x = kernel.rk4_step(state.as_x13(), state.rotor_radps, cmd, e, dt_s, model.constants)
     if not math.isfinite(sum(x)):
         return StepResult(state, StepStatus.NONFINITE)
-    new = VehicleState.from_x13(x, w_end, landed=False)
-    if new.pos_ned_m[2] >= 0.0:
+    new = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
+                       (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
+    if x[2] >= 0.0:
         return _touch_ground(new, state)
     return StepResult(new)
 

@@ -5,11 +5,10 @@
 recovery time and the rocket's impact point.  It is bookkeeping over states the
 simulation already has; it changes nothing.
 
-Recovery (the autopilot's job, BRIEF §3): the vehicle is back within
-``RECOVERY_RADIUS_M`` horizontally and ``RECOVERY_ALT_M`` vertically of the
-pre-launch point, slower than ``RECOVERY_SPEED_MPS`` and tilted less than
-``RECOVERY_TILT_DEG``, continuously for ``RECOVERY_HOLD_S``.  The recovery
-time is measured from the launch to the start of that hold.
+Recovery uses the autopilot's criterion (:mod:`sitl.autopilot.launch`): back
+within 1 m horizontally and 0.5 m vertically of the pre-launch point, slower
+than 0.5 m/s and tilted less than 5°, for 1 s without a break.  The recovery
+time runs from the launch to the start of that second.
 """
 
 from __future__ import annotations
@@ -18,16 +17,12 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from sitl.autopilot.launch import RECOVERY_HOLD_S, tilt_deg, within_recovery
 from sitl.core.frames import Vec3, euler_from_quat, ned_to_body
 from sitl.physics.launch import Separation
 from sitl.physics.model import VehicleState
 from sitl.physics.rocket import RocketState
 
-RECOVERY_RADIUS_M = 1.0
-RECOVERY_ALT_M = 0.5
-RECOVERY_SPEED_MPS = 0.5
-RECOVERY_TILT_DEG = 5.0
-RECOVERY_HOLD_S = 1.0
 #: stop watching this long after the launch if nothing else ended the report
 OBSERVATION_LIMIT_S = 120.0
 
@@ -52,6 +47,7 @@ class LaunchReport:
     max_pitch_excursion_deg: float = 0.0
     max_tilt_deg: float = 0.0
     max_altitude_loss_m: float = 0.0
+    max_altitude_gain_m: float = 0.0
     max_drift_m: float = 0.0
     recovery_time_s: float | None = None
     ground_contact_s: float | None = None
@@ -126,15 +122,15 @@ class LaunchMonitor:
     def _track_vehicle(self, t_us: int, elapsed_s: float, state: VehicleState,
                        touchdown_speed_mps: float | None, crash_speed_mps: float) -> None:
         r = self.report
-        roll, pitch, _ = euler_from_quat(state.q_wxyz)
+        pitch = euler_from_quat(state.q_wxyz)[1]
         r.max_pitch_excursion_deg = max(r.max_pitch_excursion_deg, math.degrees(abs(pitch - self._pitch0)))
-        tilt = math.degrees(math.acos(max(-1.0, min(1.0, math.cos(roll) * math.cos(pitch)))))
-        r.max_tilt_deg = max(r.max_tilt_deg, tilt)
+        r.max_tilt_deg = max(r.max_tilt_deg, tilt_deg(state.q_wxyz))
         dn, de = state.pos_ned_m[0] - self._pos0[0], state.pos_ned_m[1] - self._pos0[1]
         drift = math.hypot(dn, de)
         r.max_drift_m = max(r.max_drift_m, drift)
         alt_err = state.altitude_m - r.launch_altitude_m
         r.max_altitude_loss_m = max(r.max_altitude_loss_m, -alt_err)
+        r.max_altitude_gain_m = max(r.max_altitude_gain_m, alt_err)
         if touchdown_speed_mps is not None or state.landed:
             r.ground_contact_s = elapsed_s
             r.touchdown_speed_mps = touchdown_speed_mps or 0.0
@@ -143,10 +139,7 @@ class LaunchMonitor:
                            + (f" ({r.touchdown_speed_mps:.1f} m/s: a crash)" if r.crashed else ""))
             self._vehicle_done = True
             return
-        speed = math.sqrt(sum(v * v for v in state.vel_ned_mps))
-        inside = (drift <= RECOVERY_RADIUS_M and abs(alt_err) <= RECOVERY_ALT_M
-                  and speed <= RECOVERY_SPEED_MPS and tilt <= RECOVERY_TILT_DEG)
-        if not inside:
+        if not within_recovery(state.pos_ned_m, state.vel_ned_mps, state.q_wxyz, self._pos0):
             self._hold_start_us = None
         elif self._hold_start_us is None:
             self._hold_start_us = t_us

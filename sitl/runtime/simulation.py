@@ -1,17 +1,28 @@
 """The socket-free simulation: one timeline, one vehicle, stepped by its owner.
 
-A :class:`Simulation` owns the physical state and the simulated time (integer
-µs).  A script, a test or the MAVLink runner calls :meth:`Simulation.step`;
-nothing here sleeps, reads the wall clock or opens a socket, so a batch of
-thousands of launches is a loop (or a process pool) over this class.
+A :class:`Simulation` owns the simulated time (integer µs), the physical state,
+the rocket, the battery and the autopilot.  Each physics step (1 kHz) runs the
+autopilot first when its 400 Hz tick is due (ticks fall on the 1 ms grid, so
+they are 2 or 3 ms apart and the controller is given the true interval), then
+integrates the physics.  A script, a test or the MAVLink runner calls
+:meth:`Simulation.step`; nothing here sleeps, reads the wall clock or opens a
+socket, so a batch of thousands of launches is a loop, or a process pool,
+over this class.
+
+``autopilot=False`` gives the bare physics: the motors hold whatever
+:meth:`set_throttle` last said (open loop).
 """
 
 from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
+from sitl.autopilot.autopilot import Autopilot
+from sitl.autopilot.events import LaunchEvent, LaunchReportComplete, RocketImpact, Severity, StatusText
+from sitl.core.geo import GeoPoint
+from sitl.physics.battery import BatteryState, battery_update, rotor_shaft_power_w
 from sitl.physics.energy import Energy, mechanical_energy
 from sitl.physics.launch import (
     LaunchSettings, RecoilForce, Refusal, check_launch, resolve_settings, separate,
@@ -20,6 +31,10 @@ from sitl.physics.model import QuadModel, StepStatus, VehicleState, step
 from sitl.physics.params import VehicleParams
 from sitl.physics.rocket import RocketState, rocket_step
 from sitl.runtime.launch_report import LaunchMonitor, LaunchReport
+from sitl.runtime.scenarios import Scenario, make_scenario
+
+#: Pociūnai airfield near Kaunas (where the study was written): an open field.
+DEFAULT_HOME = GeoPoint(54.648056, 24.061944, 46.0)
 
 
 class SimulationStatus(enum.Enum):
@@ -48,50 +63,87 @@ class Touchdown:
 
 
 class Simulation:
-    """Physics on one simulated timeline.
+    """Physics, autopilot and launch on one simulated timeline.
 
     Parameters
     ----------
     vehicle:
         The vehicle's physics (see :func:`sitl.config.load_vehicle`).
-    physics_rate_hz:
-        Integration rate; the step is ``1e6 // physics_rate_hz`` µs (1 kHz default).
+    scenario:
+        ``"ground"`` (default) or ``"hover50"`` (see :mod:`sitl.runtime.scenarios`).
+    home:
+        Geodetic position of the NED origin.
+    param_overrides:
+        Autopilot parameters that differ from their defaults (e.g. the vehicle file's).
+    physics_rate_hz, control_rate_hz:
+        1000 and 400 by default (BRIEF §5).
+    autopilot:
+        False: bare physics driven by :meth:`set_throttle`.
     initial_state:
-        Where to start; default on the ground at home, rotors stopped.
-    rocket_loaded:
-        Whether the rocket is on its launcher at start.
+        Start here instead of the scenario's physical state (open-loop tests).
     """
 
-    def __init__(self, vehicle: VehicleParams, *, physics_rate_hz: float = 1000.0,
-                 initial_state: VehicleState | None = None, rocket_loaded: bool = True) -> None:
+    def __init__(self, vehicle: VehicleParams, *, scenario: str = "ground",
+                 home: GeoPoint = DEFAULT_HOME, param_overrides: dict[str, float] | None = None,
+                 physics_rate_hz: float = 1000.0, control_rate_hz: float = 400.0,
+                 autopilot: bool = True, initial_state: VehicleState | None = None) -> None:
         if not 50.0 <= physics_rate_hz <= 100000.0:
             raise ValueError(f"physics rate must be 50..100000 Hz, got {physics_rate_hz}")
+        if not 10.0 <= control_rate_hz <= physics_rate_hz:
+            raise ValueError(f"control rate must be 10 Hz..physics rate, got {control_rate_hz}")
         self.vehicle = vehicle
+        self.home = home
         self.dt_us = int(round(1e6 / physics_rate_hz))
-        self._initial = initial_state or VehicleState(landed=True)
-        self._initial_rocket = rocket_loaded
+        self.control_period_us = int(round(1e6 / control_rate_hz))
+        self.scenario = make_scenario(scenario, vehicle)
+        self._initial_state = initial_state
+        self.autopilot: Autopilot | None = (
+            Autopilot(vehicle, home, param_overrides) if autopilot else None)
+        self._own_events: list[Any] = []
         self.t_us = 0
         self.reset()
 
     # --- state -------------------------------------------------------------------
 
-    def reset(self, state: VehicleState | None = None, rocket_loaded: bool | None = None) -> None:
-        """Return to the initial state (or ``state``); simulated time keeps running."""
-        self.rocket_loaded = self._initial_rocket if rocket_loaded is None else rocket_loaded
+    def reset(self, scenario: str | None = None) -> None:
+        """Return to the scenario's initial state (optionally another scenario).
+
+        Simulated time keeps running (time stamps on a link must never go back);
+        the rocket is reloaded, the battery full, any launch forgotten.
+        """
+        if scenario is not None:
+            self.scenario = make_scenario(scenario, self.vehicle)
+        sc: Scenario = self.scenario
+        self.rocket_loaded = sc.rocket_loaded
         self.model = QuadModel.create(self.vehicle, self.rocket_loaded)
-        self.state = state or self._initial
-        self.throttle: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)
+        self.state = self._initial_state or sc.state
+        self.throttle: tuple[float, ...] = self.model.hover_throttles() if sc.armed else (0.0,) * 4
         self.status = SimulationStatus.RUNNING
         self.status_reason = ""
         self.last_touchdown: Touchdown | None = None
-        #: whether the motors may spin and a launch is allowed (the autopilot owns it when present)
-        self.armed = False
+        self.battery = BatteryState()
         self.rocket: RocketState | None = None
         self.launch_monitor: LaunchMonitor | None = None
         self._recoil: RecoilForce | None = None
         self._recoil_end_us = 0
         self._hold_throttle: tuple[float, ...] | None = None
         self._hold_end_us = 0
+        self._next_control_us = self.t_us
+        self._armed_open_loop = sc.armed
+        if self.autopilot is not None:
+            self.autopilot.reset(self.state, armed=sc.armed, mode=sc.mode, rocket_loaded=sc.rocket_loaded)
+            self.autopilot.now_us = self.t_us
+
+    @property
+    def armed(self) -> bool:
+        """Motors armed (the autopilot's flag, or a plain one without an autopilot)."""
+        return self.autopilot.armed if self.autopilot is not None else self._armed_open_loop
+
+    @armed.setter
+    def armed(self, value: bool) -> None:
+        if self.autopilot is not None:
+            raise AttributeError("with an autopilot, arm and disarm through sim.autopilot")
+        self._armed_open_loop = bool(value)
 
     @property
     def t_s(self) -> float:
@@ -105,10 +157,21 @@ class Simulation:
                                  s.pos_ned_m, s.vel_ned_mps, s.omega_frd_radps)
 
     def set_throttle(self, throttle: Sequence[float]) -> None:
-        """Motor throttles (4 values, 0..1) held until changed."""
+        """Motor throttles (4 values, 0..1) held until changed (without an autopilot)."""
         if len(throttle) != 4:
             raise ValueError(f"need 4 throttles, got {len(throttle)}")
         self.throttle = tuple(float(t) for t in throttle)
+
+    @property
+    def events(self) -> list[Any]:
+        """Pending events (the autopilot's and the simulation's), oldest first."""
+        return self.autopilot.events if self.autopilot is not None else self._own_events
+
+    def drain_events(self) -> list[Any]:
+        """Take the pending events."""
+        out = list(self.events)
+        self.events.clear()
+        return out
 
     # --- the launch ----------------------------------------------------------------
 
@@ -119,27 +182,27 @@ class Simulation:
         return resolve_settings(self.vehicle.launcher, model, recoil_fraction, pulse_duration_s,
                                 thesis_window_s)
 
-    def check_launch(self, rocket_speed_mps: float, settings: LaunchSettings) -> Refusal | None:
-        """Physical interlocks for a launch now (None: it may go ahead)."""
-        return check_launch(rocket_speed_mps, settings, self.state, self.rocket_loaded, self.armed,
-                            self.vehicle)
-
     def launch(self, rocket_speed_mps: float, *, model: str | None = None,
                recoil_fraction: float | None = None, pulse_duration_s: float | None = None,
                thesis_window_s: float | None = None) -> LaunchOutcome:
         """Launch the rocket at ``rocket_speed_mps`` relative to the launcher.
 
-        Refused (state unchanged) when :meth:`check_launch` says so.  Otherwise the
-        rocket separates now and :attr:`launch_monitor` starts its report.
+        Refused, with the state unchanged, by the autopilot's interlocks (armed,
+        airborne, ``LNCH_MIN_ALT``, mode, no launch in progress) or the physical
+        ones (a finite positive velocity, a rocket, the thesis model's minimum).
         """
         settings = self.launch_settings(model, recoil_fraction, pulse_duration_s, thesis_window_s)
-        if isinstance(settings, Refusal):
-            return LaunchOutcome(False, settings)
-        refusal = self.check_launch(rocket_speed_mps, settings)
+        refusal = settings if isinstance(settings, Refusal) else None
+        if refusal is None and self.autopilot is not None:
+            refusal = self.autopilot.launch_interlocks()
+        if refusal is None:
+            refusal = check_launch(rocket_speed_mps, settings, self.state, self.rocket_loaded,  # type: ignore[arg-type]
+                                   self.armed, self.vehicle)
         if refusal is not None:
+            self.events.append(StatusText(Severity.WARNING, f"Launch refused: {refusal.reason}"))
             return LaunchOutcome(False, refusal)
         before = self.state
-        sep = separate(before, rocket_speed_mps, settings, self.vehicle, self.dt_us)
+        sep = separate(before, rocket_speed_mps, settings, self.vehicle, self.dt_us)  # type: ignore[arg-type]
         self.rocket_loaded = False
         self.model = QuadModel.create(self.vehicle, rocket_loaded=False)
         self.state = sep.quad
@@ -149,7 +212,13 @@ class Simulation:
         self._hold_throttle = sep.hold_throttle
         self._hold_end_us = self.t_us + sep.hold_us
         self.launch_monitor = LaunchMonitor(self.t_us, rocket_speed_mps, before, sep)
-        return LaunchOutcome(True, None, self.launch_monitor.report)
+        if self.autopilot is not None:
+            self.autopilot.begin_launch(self.t_us, before.pos_ned_m, sep.hold_us)
+        report = self.launch_monitor.report
+        self.events.append(StatusText(Severity.NOTICE, f"Launch: rocket away at {rocket_speed_mps:.2f} m/s "
+                                                       f"({sep.settings.model})"))
+        self.events.append(LaunchEvent(report))
+        return LaunchOutcome(True, None, report)
 
     @property
     def open_loop(self) -> bool:
@@ -158,48 +227,81 @@ class Simulation:
 
     # --- time ----------------------------------------------------------------------
 
+    def _control_tick(self) -> None:
+        ap = self.autopilot
+        assert ap is not None
+        throttle = ap.update(self.t_us, self.state, self.battery)
+        if throttle is not None:
+            self.throttle = throttle
+        if ap.pending_launch is not None:
+            req = ap.pending_launch
+            ap.pending_launch = None
+            out = self.launch(req.rocket_speed_mps, **req.overrides)
+            if not out.accepted:
+                ap.status(f"Mission: launch item {req.seq} refused, continuing", Severity.WARNING)
+        # Battery at the control rate: its time constants are minutes.
+        dt_s = self.control_period_us * 1e-6
+        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
+        self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s)
+
     def step(self, n: int = 1) -> bool:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged."""
         dt_s = self.dt_us * 1e-6
+        v = self.vehicle
         for _ in range(n):
             if self.status is not SimulationStatus.RUNNING:
                 return False
+            if self.autopilot is not None and self.t_us >= self._next_control_us:
+                self._control_tick()
+                self._next_control_us += self.control_period_us
             throttle = self._hold_throttle if self.open_loop else self.throttle
             external = None
             if self._recoil is not None and self.t_us < self._recoil_end_us:
                 # The last step of a pulse may be partial: scale the force to the overlap.
                 frac = min(1.0, (self._recoil_end_us - self.t_us) / self.dt_us)
                 external = self._recoil.wrench(self.state.q_wxyz, frac)
-            result = step(self.state, throttle, dt_s, self.model, external)
+            result = step(self.state, throttle, dt_s, self.model, external)  # type: ignore[arg-type]
             if result.status is StepStatus.NONFINITE:
-                self.status = SimulationStatus.DIVERGED
-                self.status_reason = (f"physics diverged at t = {self.t_s:.3f} s (non-finite state); "
-                                      "the last finite state is kept")
+                self._diverged()
                 return False
             self.state = result.state
             self.t_us += self.dt_us
             if result.touchdown_speed_mps is not None:
-                self.last_touchdown = Touchdown(self.t_us, result.touchdown_speed_mps,
-                                                result.touchdown_speed_mps > self.vehicle.crash_speed_mps)
+                crashed = result.touchdown_speed_mps > v.crash_speed_mps
+                self.last_touchdown = Touchdown(self.t_us, result.touchdown_speed_mps, crashed)
+                if crashed:
+                    self.events.append(StatusText(
+                        Severity.CRITICAL, f"Crash: hit the ground at {result.touchdown_speed_mps:.1f} m/s"))
             if self.rocket is not None and self.rocket.in_flight:
-                v = self.vehicle
                 self.rocket = rocket_step(self.rocket, dt_s, v.rocket.mass_kg, v.rocket.drag_area_m2,
                                           v.air_density_kgm3, v.gravity_mps2)
-            if self.launch_monitor is not None and not self.launch_monitor.report.complete:
-                self.launch_monitor.update(self.t_us, self.state, self.rocket,
-                                           result.touchdown_speed_mps, self.vehicle.crash_speed_mps)
+                if not self.rocket.in_flight:
+                    self.events.append(RocketImpact(self.rocket.pos_ned_m))
+            monitor = self.launch_monitor
+            if monitor is not None and not monitor.report.complete:
+                monitor.update(self.t_us, self.state, self.rocket, result.touchdown_speed_mps, v.crash_speed_mps)
+                if monitor.report.complete:
+                    self.events.append(LaunchReportComplete(monitor.report))
+                    self.events.append(StatusText(Severity.INFO, "Launch report: " + monitor.report.summary()))
         return True
+
+    def _diverged(self) -> None:
+        self.status = SimulationStatus.DIVERGED
+        self.status_reason = (f"physics diverged at t = {self.t_s:.3f} s (non-finite state); "
+                              "the last finite state is kept")
+        self.events.append(StatusText(Severity.EMERGENCY, "Simulation stopped: " + self.status_reason))
 
     def run_for(self, seconds: float) -> bool:
         """Advance by ``seconds`` of simulated time (rounded to whole steps)."""
         return self.step(max(0, int(round(seconds * 1e6 / self.dt_us))))
 
-    def run_until(self, done: Callable[["Simulation"], bool], timeout_s: float) -> bool:
+    def run_until(self, done: Callable[["Simulation"], bool], timeout_s: float,
+                  check_every: int = 10) -> bool:
         """Step until ``done(self)`` or ``timeout_s`` simulated seconds; True if done."""
         end = self.t_us + int(timeout_s * 1e6)
         while self.t_us < end:
             if done(self):
                 return True
-            if not self.step():
+            if not self.step(check_every):
                 return False
         return done(self)

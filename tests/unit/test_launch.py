@@ -17,7 +17,7 @@ G = 9.81
 
 def _hover_sim(vehicle, altitude_m=50.0):
     m = QuadModel.create(vehicle, True)
-    sim = Simulation(vehicle, initial_state=VehicleState(
+    sim = Simulation(vehicle, autopilot=False, initial_state=VehicleState(
         pos_ned_m=(0.0, 0.0, -altitude_m), rotor_radps=m.hover_rotor_speeds()))
     sim.armed = True
     sim.set_throttle(m.hover_throttles())
@@ -139,7 +139,7 @@ def test_interlocks_no_rocket_disarmed_on_ground(default_vehicle):
     sim2 = _hover_sim(default_vehicle)
     sim2.armed = False
     assert sim2.launch(60.0).refusal.code == "disarmed"
-    ground = Simulation(default_vehicle)
+    ground = Simulation(default_vehicle, autopilot=False)
     ground.armed = True
     out = ground.launch(60.0)
     assert out.refusal.code == "on_ground" and out.refusal.temporary

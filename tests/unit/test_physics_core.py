@@ -89,7 +89,7 @@ def test_torque_free_tumble_conserves_angular_momentum_and_unit_quaternion():
 
 
 def test_energy_constant_in_frictionless_ballistic_flight(default_vehicle):
-    sim = Simulation(default_vehicle, initial_state=VehicleState(
+    sim = Simulation(default_vehicle, autopilot=False, initial_state=VehicleState(
         pos_ned_m=(0.0, 0.0, -500.0), vel_ned_mps=(12.0, -4.0, -30.0),
         q_wxyz=quat_from_euler(0.3, 0.1, 0.0), omega_frd_radps=(1.0, -2.0, 0.5)))
     e0 = sim.energy()
@@ -112,7 +112,7 @@ def test_motor_lag_reaches_63_percent_at_tau(default_vehicle):
 
 
 def test_vehicle_rests_on_the_ground(default_vehicle):
-    sim = Simulation(default_vehicle)
+    sim = Simulation(default_vehicle, autopilot=False)
     sim.set_throttle((0.5, 0.5, 0.5, 0.5))  # below hover (0.70): cannot lift
     sim.run_for(3.0)
     s = sim.state
@@ -121,7 +121,7 @@ def test_vehicle_rests_on_the_ground(default_vehicle):
 
 @pytest.mark.parametrize("drop_m,crash", [(0.2, False), (1.0, True)])
 def test_touchdown_speed_and_crash(default_vehicle, drop_m, crash):
-    sim = Simulation(default_vehicle, initial_state=VehicleState(pos_ned_m=(0.0, 0.0, -drop_m)))
+    sim = Simulation(default_vehicle, autopilot=False, initial_state=VehicleState(pos_ned_m=(0.0, 0.0, -drop_m)))
     sim.run_for(1.0)
     td = sim.last_touchdown
     assert td is not None and sim.state.landed and sim.state.pos_ned_m[2] == 0.0
@@ -130,14 +130,14 @@ def test_touchdown_speed_and_crash(default_vehicle, drop_m, crash):
 
 
 def test_takes_off_when_thrust_exceeds_weight(default_vehicle):
-    sim = Simulation(default_vehicle)
+    sim = Simulation(default_vehicle, autopilot=False)
     sim.set_throttle((0.8, 0.8, 0.8, 0.8))
     sim.run_for(2.0)
     assert not sim.state.landed and sim.state.altitude_m > 1.0
 
 
 def test_non_finite_state_stops_the_run_with_a_status(default_vehicle):
-    sim = Simulation(default_vehicle, initial_state=VehicleState(
+    sim = Simulation(default_vehicle, autopilot=False, initial_state=VehicleState(
         pos_ned_m=(0.0, 0.0, -10.0), vel_ned_mps=(1e308, 1e308, 0.0)))
     assert sim.step(5) is False
     assert sim.status is SimulationStatus.DIVERGED

@@ -1,0 +1,1 @@
+"""The control cascade: position → velocity → attitude → rate → torque → motors."""

@@ -1,0 +1,195 @@
+"""Acceleration → attitude → body rate → torque, and the mixer to motor throttles.
+
+The inner half of the cascade (ArduCopter's ``AC_AttitudeControl`` + motors):
+
+1. a desired acceleration (NED) becomes a thrust direction, tilt-limited to
+   ``ANGLE_MAX``, and a collective thrust ``m (a − g)`` projected on the body's
+   actual thrust axis (so the mass in ``m`` is the thrust compensation);
+2. the attitude error (quaternion) times ``ATC_ANG_*_P`` is a body-rate target,
+   limited to ``ATC_RATE_*_MAX``;
+3. a PID on the rate error gives an angular acceleration; torque
+   ``τ = I α + ω × I ω`` (the model-based rate loop);
+4. the mixer solves the inverse allocation for rotor thrusts, keeping roll and
+   pitch ahead of yaw ahead of collective when a motor saturates.
+"""
+
+from __future__ import annotations
+
+import math
+
+from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.pid import PID
+from sitl.autopilot.params import ParamDef, ParamStore
+from sitl.core.frames import Quat, Vec3, quat_conjugate, quat_multiply
+
+PARAMS = (
+    ParamDef("ANGLE_MAX", 3000, 1000, 8000, "cdeg", "Maximum lean angle in all flight modes"),
+    ParamDef("ATC_ANG_RLL_P", 4.0, 1.0, 12.0, "1/s", "Roll angle controller: rate target per radian of error"),
+    ParamDef("ATC_ANG_PIT_P", 4.0, 1.0, 12.0, "1/s", "Pitch angle controller: rate target per radian of error"),
+    ParamDef("ATC_ANG_YAW_P", 3.0, 0.5, 12.0, "1/s", "Yaw angle controller: rate target per radian of error"),
+    ParamDef("ATC_RATE_R_MAX", 200, 10, 1080, "deg/s", "Maximum roll rate target"),
+    ParamDef("ATC_RATE_P_MAX", 200, 10, 1080, "deg/s", "Maximum pitch rate target"),
+    ParamDef("ATC_RATE_Y_MAX", 90, 10, 1080, "deg/s", "Maximum yaw rate target"),
+    ParamDef("ATC_RATE_RP_P", 14.0, 1.0, 60.0, "1/s",
+             "Roll/pitch rate loop: angular acceleration per rad/s of rate error (model-based)"),
+    ParamDef("ATC_RATE_RP_I", 6.0, 0.0, 60.0, "1/s^2", "Roll/pitch rate loop integral gain"),
+    ParamDef("ATC_RATE_RP_D", 0.05, 0.0, 2.0, "", "Roll/pitch rate loop derivative gain"),
+    ParamDef("ATC_RATE_Y_P", 6.0, 0.5, 60.0, "1/s", "Yaw rate loop: angular acceleration per rad/s of error"),
+    ParamDef("ATC_RATE_Y_I", 1.0, 0.0, 60.0, "1/s^2", "Yaw rate loop integral gain"),
+    ParamDef("MOT_SPIN_ARM", 0.10, 0.0, 0.3, "", "Motor throttle when armed and idle on the ground"),
+    ParamDef("MOT_SPIN_MIN", 0.15, 0.0, 0.4, "", "Lowest motor throttle in flight"),
+)
+
+
+def _quat_from_axes(xb: Vec3, yb: Vec3, zb: Vec3) -> Quat:
+    """Quaternion of the rotation whose columns are the body axes in NED."""
+    m00, m01, m02 = xb[0], yb[0], zb[0]
+    m10, m11, m12 = xb[1], yb[1], zb[1]
+    m20, m21, m22 = xb[2], yb[2], zb[2]
+    tr = m00 + m11 + m22
+    if tr > 0.0:
+        s = 2.0 * math.sqrt(tr + 1.0)
+        return (0.25 * s, (m21 - m12) / s, (m02 - m20) / s, (m10 - m01) / s)
+    if m00 > m11 and m00 > m22:
+        s = 2.0 * math.sqrt(1.0 + m00 - m11 - m22)
+        return ((m21 - m12) / s, 0.25 * s, (m01 + m10) / s, (m02 + m20) / s)
+    if m11 > m22:
+        s = 2.0 * math.sqrt(1.0 + m11 - m00 - m22)
+        return ((m02 - m20) / s, (m01 + m10) / s, 0.25 * s, (m12 + m21) / s)
+    s = 2.0 * math.sqrt(1.0 + m22 - m00 - m11)
+    return ((m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s)
+
+
+def attitude_from_accel(accel_ned: Vec3, yaw_rad: float, g: float, angle_max_rad: float) -> tuple[Quat, Vec3]:
+    """Desired attitude and specific-force vector for an NED acceleration and heading.
+
+    The thrust must supply ``f = a − g`` (specific force, NED).  Its tilt from the
+    vertical is limited to ``angle_max_rad`` by shrinking the horizontal part.
+    """
+    fx, fy, fz = accel_ned[0], accel_ned[1], accel_ned[2] - g
+    fz = min(fz, -0.1 * g)  # never ask for thrust pointing down
+    h = math.hypot(fx, fy)
+    h_max = -fz * math.tan(angle_max_rad)
+    if h > h_max:
+        fx, fy = fx * h_max / h, fy * h_max / h
+    n = math.sqrt(fx * fx + fy * fy + fz * fz)
+    zb = (-fx / n, -fy / n, -fz / n)  # thrust points along −z_body
+    xc = (math.cos(yaw_rad), math.sin(yaw_rad), 0.0)
+    yb = (zb[1] * xc[2] - zb[2] * xc[1], zb[2] * xc[0] - zb[0] * xc[2], zb[0] * xc[1] - zb[1] * xc[0])
+    ny = math.sqrt(yb[0] ** 2 + yb[1] ** 2 + yb[2] ** 2)
+    yb = (yb[0] / ny, yb[1] / ny, yb[2] / ny)
+    xb = (yb[1] * zb[2] - yb[2] * zb[1], yb[2] * zb[0] - yb[0] * zb[2], yb[0] * zb[1] - yb[1] * zb[0])
+    return _quat_from_axes(xb, yb, zb), (fx, fy, fz)
+
+
+def collective_thrust(specific_force_ned: Vec3, q: Quat, mass_kg: float) -> float:
+    """Thrust (N) along the body's actual thrust axis that best gives ``m f``."""
+    w, x, y, z = q
+    # Third column of R(q): the body z axis in NED.
+    zb = (2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y))
+    f = specific_force_ned
+    return max(0.0, -mass_kg * (f[0] * zb[0] + f[1] * zb[1] + f[2] * zb[2]))
+
+
+class AttitudeController:
+    """Attitude and rate loops; ``torque()`` is called at the control rate."""
+
+    def __init__(self, params: ParamStore) -> None:
+        self.params = params
+        self.rate_pid = [PID(1.0), PID(1.0), PID(1.0)]
+        self.reload()
+        params.on_change(lambda _n, _v: self.reload())
+
+    def reload(self) -> None:
+        """Refresh gains from the parameters (after a PARAM_SET)."""
+        p = self.params
+        self.angle_max_rad = math.radians(p.get("ANGLE_MAX") / 100.0)
+        self.ang_p = (p.get("ATC_ANG_RLL_P"), p.get("ATC_ANG_PIT_P"), p.get("ATC_ANG_YAW_P"))
+        self.rate_max = tuple(math.radians(p.get(n)) for n in ("ATC_RATE_R_MAX", "ATC_RATE_P_MAX", "ATC_RATE_Y_MAX"))
+        for i, pid in enumerate(self.rate_pid):
+            if i < 2:
+                pid.kp, pid.ki, pid.kd = p.get("ATC_RATE_RP_P"), p.get("ATC_RATE_RP_I"), p.get("ATC_RATE_RP_D")
+                pid.i_max = 20.0
+            else:
+                pid.kp, pid.ki, pid.kd = p.get("ATC_RATE_Y_P"), p.get("ATC_RATE_Y_I"), 0.0
+                pid.i_max = 5.0
+
+    def reset(self) -> None:
+        """Forget integrals (after an open-loop period or on the ground)."""
+        for pid in self.rate_pid:
+            pid.reset()
+
+    def rate_target(self, q: Quat, q_des: Quat, yaw_rate_ff: float = 0.0) -> Vec3:
+        """Body-rate target (FRD, rad/s) that turns ``q`` toward ``q_des``."""
+        e = quat_multiply(quat_conjugate(q), q_des)
+        if e[0] < 0.0:
+            e = (-e[0], -e[1], -e[2], -e[3])
+        # Rotation vector of the error: axis · angle, with angle = 2 atan2(|v|, w).
+        vn = math.sqrt(e[1] * e[1] + e[2] * e[2] + e[3] * e[3])
+        k = 2.0 * math.atan2(vn, e[0]) / vn if vn > 1e-12 else 2.0
+        out = []
+        for i in range(3):
+            r = self.ang_p[i] * k * e[i + 1] + (yaw_rate_ff if i == 2 else 0.0)
+            out.append(max(-self.rate_max[i], min(self.rate_max[i], r)))
+        return (out[0], out[1], out[2])
+
+    def torque(self, rate_target: Vec3, omega: Vec3, model: ControlModel, dt_s: float,
+               freeze: bool = False) -> Vec3:
+        """Body torque (N·m) from the rate error: ``I α + ω × I ω``."""
+        alpha = [self.rate_pid[i].update(rate_target[i] - omega[i], dt_s, freeze) for i in range(3)]
+        (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = model.inertia_kgm2
+        p, q, r = omega
+        hx, hy, hz = i00 * p + i01 * q + i02 * r, i10 * p + i11 * q + i12 * r, i20 * p + i21 * q + i22 * r
+        return (
+            i00 * alpha[0] + i01 * alpha[1] + i02 * alpha[2] + (q * hz - r * hy),
+            i10 * alpha[0] + i11 * alpha[1] + i12 * alpha[2] + (r * hx - p * hz),
+            i20 * alpha[0] + i21 * alpha[1] + i22 * alpha[2] + (p * hy - q * hx),
+        )
+
+
+def mix(collective_n: float, torque_frd_nm: Vec3, model: ControlModel,
+        spin_min: float) -> tuple[tuple[float, float, float, float], bool]:
+    """Rotor throttles (0..1) for a wrench, and whether the mixer had to give way.
+
+    Rotor thrust is held inside ``[T_min, T_max]``: yaw is cut first, then roll and
+    pitch are scaled, and the collective slides to fit what is left.
+    """
+    t_max = model.rotor_max_thrust_n
+    t_min = t_max * spin_min * spin_min
+    inv = model.alloc_inv
+    tx, ty, tz = torque_frd_nm
+
+    def diff(sx: float, sy: float, sz: float) -> list[float]:
+        return [row[1] * sx + row[2] * sy + row[3] * sz for row in inv]
+
+    base = [row[0] * collective_n for row in inv]
+    span = t_max - t_min
+    d = diff(tx, ty, tz)
+    saturated = False
+    if max(d) - min(d) > span:
+        saturated = True
+        d_rp = diff(tx, ty, 0.0)
+        if max(d_rp) - min(d_rp) > span:
+            k = span / (max(d_rp) - min(d_rp))
+            d = [k * v for v in d_rp]
+        else:
+            # Keep as much yaw as fits: bisect the yaw share.
+            lo, hi = 0.0, 1.0
+            for _ in range(12):
+                mid = 0.5 * (lo + hi)
+                trial = diff(tx, ty, mid * tz)
+                if max(trial) - min(trial) <= span:
+                    lo = mid
+                else:
+                    hi = mid
+            d = diff(tx, ty, lo * tz)
+    thrusts = [b + v for b, v in zip(base, d)]
+    shift = 0.0
+    if max(thrusts) > t_max:
+        shift = t_max - max(thrusts)
+    if min(thrusts) + shift < t_min:
+        shift = t_min - min(thrusts)
+    if shift:
+        saturated = True
+    out = tuple(math.sqrt(max(t + shift, 0.0) / t_max) for t in thrusts)
+    return out, saturated  # type: ignore[return-value]

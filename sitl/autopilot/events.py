@@ -1,0 +1,73 @@
+"""Things the autopilot (and the simulation) tell the outside world about.
+
+The autopilot appends these to a list; whoever owns the link drains it and
+turns them into MAVLink (STATUSTEXT, MISSION_CURRENT, MISSION_ITEM_REACHED,
+...).  Plain data, no MAVLink types.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass
+from typing import Any
+
+
+class Severity(enum.IntEnum):
+    """Syslog-style severities (the numbers MAVLink's MAV_SEVERITY uses)."""
+
+    EMERGENCY = 0
+    ALERT = 1
+    CRITICAL = 2
+    ERROR = 3
+    WARNING = 4
+    NOTICE = 5
+    INFO = 6
+    DEBUG = 7
+
+
+@dataclass(frozen=True, slots=True)
+class StatusText:
+    """A message for a person."""
+
+    severity: int
+    text: str
+
+
+@dataclass(frozen=True, slots=True)
+class MissionCurrent:
+    """The current mission item changed."""
+
+    seq: int
+
+
+@dataclass(frozen=True, slots=True)
+class MissionReached:
+    """A mission item was reached."""
+
+    seq: int
+
+
+@dataclass(frozen=True, slots=True)
+class MissionFinished:
+    """The mission ran past its last item."""
+
+
+@dataclass(frozen=True, slots=True)
+class LaunchEvent:
+    """A launch happened (``report`` is a live LaunchReport, filled in as it flies)."""
+
+    report: Any
+
+
+@dataclass(frozen=True, slots=True)
+class LaunchReportComplete:
+    """The launch report is final."""
+
+    report: Any
+
+
+@dataclass(frozen=True, slots=True)
+class RocketImpact:
+    """The rocket reached the ground."""
+
+    pos_ned_m: tuple[float, float, float]

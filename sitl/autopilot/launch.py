@@ -1,0 +1,130 @@
+"""Launch sequencing: the autopilot's interlocks, the open-loop window, recovery.
+
+A launch request passes the autopilot's interlocks here (armed, airborne, at or
+above ``LNCH_MIN_ALT``, a mode that allows it, no launch still in progress);
+the physical checks and the separation itself are the simulation's
+(:mod:`sitl.physics.launch`).  After separation the sequence is:
+
+``OPEN_LOOP``
+    the ``thesis`` model holds the motors for its window: the controllers are
+    reset and do nothing;
+``RECOVERING``
+    the active mode is given the pre-launch point (position, altitude) as its
+    target: it stops the drift, flies back and holds;
+``DONE``
+    recovered (the criterion below), or the vehicle reached the ground.
+
+Recovery criterion: within ``RECOVERY_RADIUS_M`` horizontally and
+``RECOVERY_ALT_M`` vertically of the pre-launch point, slower than
+``RECOVERY_SPEED_MPS``, tilted less than ``RECOVERY_TILT_DEG``, for
+``RECOVERY_HOLD_S`` without a break.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+
+from sitl.autopilot.modes import ModeId
+from sitl.autopilot.params import ParamDef
+from sitl.core.frames import Quat, Vec3
+from sitl.physics.launch import Refusal
+
+PARAMS = (
+    ParamDef("LNCH_MIN_ALT", 10.0, 0.0, 1000.0, "m", "Lowest height above home a launch is allowed at"),
+)
+
+RECOVERY_RADIUS_M = 1.0
+RECOVERY_ALT_M = 0.5
+RECOVERY_SPEED_MPS = 0.5
+RECOVERY_TILT_DEG = 5.0
+RECOVERY_HOLD_S = 1.0
+
+#: Modes a launch is allowed from (not STABILIZE: no position hold to recover with;
+#: not RTL or LAND: the vehicle is on its way down).
+LAUNCH_MODES = {ModeId.GUIDED, ModeId.AUTO, ModeId.LOITER, ModeId.POSHOLD, ModeId.BRAKE, ModeId.ALT_HOLD}
+
+
+def tilt_deg(q: Quat) -> float:
+    """Angle between the body's z axis and the vertical (degrees)."""
+    w, x, y, z = q
+    c = 1.0 - 2.0 * (x * x + y * y)
+    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
+
+
+def within_recovery(pos: Vec3, vel: Vec3, q: Quat, point: Vec3) -> bool:
+    """The instantaneous part of the recovery criterion."""
+    dh = math.hypot(pos[0] - point[0], pos[1] - point[1])
+    dv = abs(pos[2] - point[2])
+    speed = math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2)
+    return (dh <= RECOVERY_RADIUS_M and dv <= RECOVERY_ALT_M and speed <= RECOVERY_SPEED_MPS
+            and tilt_deg(q) <= RECOVERY_TILT_DEG)
+
+
+class LaunchPhase(enum.Enum):
+    IDLE = "idle"
+    OPEN_LOOP = "open loop"
+    RECOVERING = "recovering"
+    DONE = "done"
+
+
+class LaunchSequencer:
+    """The state of the current launch, if any."""
+
+    def __init__(self) -> None:
+        self.phase = LaunchPhase.IDLE
+        self.point: Vec3 | None = None
+        self.t_launch_us = 0
+        self.open_loop_end_us = 0
+        self._inside_since_us: int | None = None
+        self.recovery_time_s: float | None = None
+
+    def interlocks(self, armed: bool, landed: bool, altitude_m: float, min_alt_m: float,
+                   mode: ModeId) -> Refusal | None:
+        """The autopilot's reasons to refuse a launch now (None: go ahead)."""
+        if not armed:
+            return Refusal("disarmed", "vehicle is disarmed", True)
+        if landed:
+            return Refusal("on_ground", "vehicle is on the ground", True)
+        if self.phase in (LaunchPhase.OPEN_LOOP, LaunchPhase.RECOVERING):
+            return Refusal("busy", "a launch is still in progress (recovering)", True)
+        if mode not in LAUNCH_MODES:
+            allowed = ", ".join(m.name for m in sorted(LAUNCH_MODES))
+            return Refusal("mode", f"launch not allowed in {mode.name} (allowed: {allowed})", True)
+        if altitude_m < min_alt_m:
+            return Refusal("below_min_alt", f"altitude {altitude_m:.1f} m is below LNCH_MIN_ALT "
+                                            f"{min_alt_m:g} m", True)
+        return None
+
+    def begin(self, t_us: int, point: Vec3, open_loop_us: int) -> None:
+        """The rocket has left at ``t_us``; ``point`` is where to return to."""
+        self.t_launch_us = t_us
+        self.point = point
+        self.open_loop_end_us = t_us + open_loop_us
+        self.phase = LaunchPhase.OPEN_LOOP if open_loop_us > 0 else LaunchPhase.RECOVERING
+        self._inside_since_us = None
+        self.recovery_time_s = None
+
+    def update(self, t_us: int, pos: Vec3, vel: Vec3, q: Quat, landed: bool) -> bool:
+        """Advance the phases; True on the tick the vehicle is declared recovered."""
+        if self.phase is LaunchPhase.OPEN_LOOP and t_us >= self.open_loop_end_us:
+            self.phase = LaunchPhase.RECOVERING
+        if self.phase is not LaunchPhase.RECOVERING or self.point is None:
+            return False
+        if landed:
+            self.phase = LaunchPhase.DONE
+            return False
+        if not within_recovery(pos, vel, q, self.point):
+            self._inside_since_us = None
+            return False
+        if self._inside_since_us is None:
+            self._inside_since_us = t_us
+        if (t_us - self._inside_since_us) * 1e-6 >= RECOVERY_HOLD_S:
+            self.recovery_time_s = (self._inside_since_us - self.t_launch_us) * 1e-6
+            self.phase = LaunchPhase.DONE
+            return True
+        return False
+
+    def reset(self) -> None:
+        """Forget any launch (scenario reset)."""
+        self.__init__()

@@ -1,0 +1,165 @@
+"""The per-step numerical kernel: rotor lag, rotor wrench, rigid body, RK4.
+
+This is the hot loop (1000 calls per simulated second), written once, in the
+subset of Python that numba compiles: floats and tuples of floats, no objects.
+When numba is importable the functions are compiled at first use (cached on
+disk), which makes a step about ten times faster; otherwise, or with the
+environment variable ``SITL_NO_NUMBA=1``, the very same source runs in the
+interpreter.  ``tests/unit/test_kernel.py`` checks both agree.
+
+The equations are those of :mod:`sitl.physics.rigid_body` and
+:mod:`sitl.physics.rotors` (which remain the readable reference and are used
+off the hot path); the constants arrive packed in one tuple, see
+:func:`pack_constants`.
+
+Constants tuple layout (indices)::
+
+    0 1/m   1 g   2..10 I (rows)   11..19 I⁻¹ (rows)   20 k_a   21 k_m   22 τ_motor
+    23..26 arm x (x_i − c_x)   27..30 arm y (y_i − c_y)   31..34 yaw factors
+    35 aero on (0/1)   36..38 linear drag (FRD)   39..41 quadratic drag (FRD)   42..44 wind (NED)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import types
+
+N_CONSTANTS = 45
+
+
+def pack_constants(inv_mass: float, gravity: float, inertia, inertia_inv, thrust_coeff: float,
+                   torque_coeff: float, time_constant: float, arm_x, arm_y, yaw_factor,
+                   aero_on: bool, lin_drag, quad_drag, wind) -> tuple[float, ...]:
+    """The kernel's constants as one flat tuple of floats."""
+    out = [inv_mass, gravity]
+    out += [float(v) for row in inertia for v in row]
+    out += [float(v) for row in inertia_inv for v in row]
+    out += [thrust_coeff, torque_coeff, time_constant]
+    out += [float(v) for v in arm_x] + [float(v) for v in arm_y] + [float(v) for v in yaw_factor]
+    out += [1.0 if aero_on else 0.0] + [float(v) for v in lin_drag] + [float(v) for v in quad_drag]
+    out += [float(v) for v in wind]
+    assert len(out) == N_CONSTANTS
+    return tuple(float(v) for v in out)
+
+
+def _wrench(w1, w2, w3, w4, c, e):
+    """Rotor wrench plus the external one ``e`` (fx, fy, fz, tx, ty, tz), body frame."""
+    ka = c[20]
+    s1, s2, s3, s4 = w1 * w1, w2 * w2, w3 * w3, w4 * w4
+    t1, t2, t3, t4 = ka * s1, ka * s2, ka * s3, ka * s4
+    fz = -(t1 + t2 + t3 + t4) + e[2]
+    tx = -(c[27] * t1 + c[28] * t2 + c[29] * t3 + c[30] * t4) + e[3]
+    ty = c[23] * t1 + c[24] * t2 + c[25] * t3 + c[26] * t4 + e[4]
+    tz = c[21] * (c[31] * s1 + c[32] * s2 + c[33] * s3 + c[34] * s4) + e[5]
+    return e[0], e[1], fz, tx, ty, tz
+
+
+def _deriv(x0, x1, x2, x3, x4, x5, x6, x7, x8, x9, x10, x11, x12, fx, fy, fz, tx, ty, tz, c):
+    """dx/dt of the 13-state rigid body (see sitl.physics.rigid_body.derivative)."""
+    w, qx, qy, qz = x6, x7, x8, x9
+    p, q, r = x10, x11, x12
+    if c[35] != 0.0:
+        vn, ve, vd = x3 - c[42], x4 - c[43], x5 - c[44]
+        u = (1 - 2 * (qy * qy + qz * qz)) * vn + 2 * (qx * qy + w * qz) * ve + 2 * (qx * qz - w * qy) * vd
+        v = 2 * (qx * qy - w * qz) * vn + (1 - 2 * (qx * qx + qz * qz)) * ve + 2 * (qy * qz + w * qx) * vd
+        s = 2 * (qx * qz + w * qy) * vn + 2 * (qy * qz - w * qx) * ve + (1 - 2 * (qx * qx + qy * qy)) * vd
+        fx -= c[36] * u + c[39] * abs(u) * u
+        fy -= c[37] * v + c[40] * abs(v) * v
+        fz -= c[38] * s + c[41] * abs(s) * s
+    im = c[0]
+    an = ((1 - 2 * (qy * qy + qz * qz)) * fx + 2 * (qx * qy - w * qz) * fy + 2 * (qx * qz + w * qy) * fz) * im
+    ae = (2 * (qx * qy + w * qz) * fx + (1 - 2 * (qx * qx + qz * qz)) * fy + 2 * (qy * qz - w * qx) * fz) * im
+    ad = (2 * (qx * qz - w * qy) * fx + 2 * (qy * qz + w * qx) * fy + (1 - 2 * (qx * qx + qy * qy)) * fz) * im
+    ad += c[1]
+    hx = c[2] * p + c[3] * q + c[4] * r
+    hy = c[5] * p + c[6] * q + c[7] * r
+    hz = c[8] * p + c[9] * q + c[10] * r
+    mx = tx - (q * hz - r * hy)
+    my = ty - (r * hx - p * hz)
+    mz = tz - (p * hy - q * hx)
+    return (x3, x4, x5, an, ae, ad,
+            0.5 * (-qx * p - qy * q - qz * r), 0.5 * (w * p + qy * r - qz * q),
+            0.5 * (w * q - qx * r + qz * p), 0.5 * (w * r + qx * q - qy * p),
+            c[11] * mx + c[12] * my + c[13] * mz,
+            c[14] * mx + c[15] * my + c[16] * mz,
+            c[17] * mx + c[18] * my + c[19] * mz)
+
+
+def rk4_step(x, w0, cmd, e, dt, c):
+    """One step: returns (13 rigid-body states..., 4 rotor speeds) as a 17-tuple.
+
+    ``x`` 13-tuple state, ``w0`` and ``cmd`` rotor speeds now and commanded
+    (rad/s), ``e`` the external wrench (6-tuple, FRD, constant over the step),
+    ``dt`` seconds, ``c`` :func:`pack_constants`.  The motor lag is solved
+    exactly; RK4 samples the wrench at t, t + dt/2 and t + dt.
+    """
+    half = math.exp(-0.5 * dt / c[22])
+    full = half * half
+    m1 = cmd[0] + (w0[0] - cmd[0]) * half
+    m2 = cmd[1] + (w0[1] - cmd[1]) * half
+    m3 = cmd[2] + (w0[2] - cmd[2]) * half
+    m4 = cmd[3] + (w0[3] - cmd[3]) * half
+    e1 = cmd[0] + (w0[0] - cmd[0]) * full
+    e2 = cmd[1] + (w0[1] - cmd[1]) * full
+    e3 = cmd[2] + (w0[2] - cmd[2]) * full
+    e4 = cmd[3] + (w0[3] - cmd[3]) * full
+    fa = _wrench(w0[0], w0[1], w0[2], w0[3], c, e)
+    fb = _wrench(m1, m2, m3, m4, c, e)
+    fc = _wrench(e1, e2, e3, e4, c, e)
+    h = 0.5 * dt
+    (a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12) = x
+    k1 = _deriv(a0, a1, a2, a3, a4, a5, a6, a7, a8, a9, a10, a11, a12,
+                fa[0], fa[1], fa[2], fa[3], fa[4], fa[5], c)
+    k2 = _deriv(a0 + h * k1[0], a1 + h * k1[1], a2 + h * k1[2], a3 + h * k1[3], a4 + h * k1[4],
+                a5 + h * k1[5], a6 + h * k1[6], a7 + h * k1[7], a8 + h * k1[8], a9 + h * k1[9],
+                a10 + h * k1[10], a11 + h * k1[11], a12 + h * k1[12],
+                fb[0], fb[1], fb[2], fb[3], fb[4], fb[5], c)
+    k3 = _deriv(a0 + h * k2[0], a1 + h * k2[1], a2 + h * k2[2], a3 + h * k2[3], a4 + h * k2[4],
+                a5 + h * k2[5], a6 + h * k2[6], a7 + h * k2[7], a8 + h * k2[8], a9 + h * k2[9],
+                a10 + h * k2[10], a11 + h * k2[11], a12 + h * k2[12],
+                fb[0], fb[1], fb[2], fb[3], fb[4], fb[5], c)
+    k4 = _deriv(a0 + dt * k3[0], a1 + dt * k3[1], a2 + dt * k3[2], a3 + dt * k3[3], a4 + dt * k3[4],
+                a5 + dt * k3[5], a6 + dt * k3[6], a7 + dt * k3[7], a8 + dt * k3[8], a9 + dt * k3[9],
+                a10 + dt * k3[10], a11 + dt * k3[11], a12 + dt * k3[12],
+                fc[0], fc[1], fc[2], fc[3], fc[4], fc[5], c)
+    s = dt / 6.0
+    n0 = a0 + s * (k1[0] + 2.0 * k2[0] + 2.0 * k3[0] + k4[0])
+    n1 = a1 + s * (k1[1] + 2.0 * k2[1] + 2.0 * k3[1] + k4[1])
+    n2 = a2 + s * (k1[2] + 2.0 * k2[2] + 2.0 * k3[2] + k4[2])
+    n3 = a3 + s * (k1[3] + 2.0 * k2[3] + 2.0 * k3[3] + k4[3])
+    n4 = a4 + s * (k1[4] + 2.0 * k2[4] + 2.0 * k3[4] + k4[4])
+    n5 = a5 + s * (k1[5] + 2.0 * k2[5] + 2.0 * k3[5] + k4[5])
+    n6 = a6 + s * (k1[6] + 2.0 * k2[6] + 2.0 * k3[6] + k4[6])
+    n7 = a7 + s * (k1[7] + 2.0 * k2[7] + 2.0 * k3[7] + k4[7])
+    n8 = a8 + s * (k1[8] + 2.0 * k2[8] + 2.0 * k3[8] + k4[8])
+    n9 = a9 + s * (k1[9] + 2.0 * k2[9] + 2.0 * k3[9] + k4[9])
+    n10 = a10 + s * (k1[10] + 2.0 * k2[10] + 2.0 * k3[10] + k4[10])
+    n11 = a11 + s * (k1[11] + 2.0 * k2[11] + 2.0 * k3[11] + k4[11])
+    n12 = a12 + s * (k1[12] + 2.0 * k2[12] + 2.0 * k3[12] + k4[12])
+    # Renormalise the quaternion: RK4 drifts off the unit sphere by O(dt⁵) a step.
+    qn = math.sqrt(n6 * n6 + n7 * n7 + n8 * n8 + n9 * n9)
+    if qn > 0.0:
+        n6, n7, n8, n9 = n6 / qn, n7 / qn, n8 / qn, n9 / qn
+    return (n0, n1, n2, n3, n4, n5, n6, n7, n8, n9, n10, n11, n12, e1, e2, e3, e4)
+
+
+#: The interpreted kernel, always available (for tests, and SITL_NO_NUMBA=1): the same
+#: code object bound to the interpreted helpers.
+py_rk4_step = types.FunctionType(rk4_step.__code__, {**globals()}, "py_rk4_step")
+
+#: Which engine runs :func:`rk4_step`: "numba" or "python".
+ENGINE = "python"
+if os.environ.get("SITL_NO_NUMBA", "") in ("", "0"):
+    try:
+        import numba
+    except ImportError:  # numba is optional at run time: same physics, slower
+        numba = None
+    if numba is not None:
+        _wrench = numba.njit(cache=True)(_wrench)
+        _deriv = numba.njit(cache=True)(_deriv)
+        # An explicit signature: compiled (or loaded from the cache) once at import, and
+        # integer arguments are converted instead of compiling a second specialisation.
+        rk4_step = numba.njit("UniTuple(f8, 17)(UniTuple(f8, 13), UniTuple(f8, 4), UniTuple(f8, 4), "
+                              "UniTuple(f8, 6), f8, UniTuple(f8, 45))", cache=True)(rk4_step)
+        ENGINE = "numba"
