@@ -65,6 +65,7 @@ class Result(enum.IntEnum):
     DENIED = 2
     UNSUPPORTED = 3
     FAILED = 4
+    UNSUPPORTED_FRAME = 9  # MAV_RESULT_COMMAND_UNSUPPORTED_MAV_FRAME
 
 
 @dataclass(frozen=True, slots=True)
@@ -512,17 +513,22 @@ class Autopilot:
         else:
             self._land_since_us = None
 
-    def _landing(self) -> bool:
-        """True while the vehicle is deliberately landing (LAND, RTL, a mission's landing)."""
-        if self.mode_id in (ModeId.LAND, ModeId.RTL):
+    @property
+    def landing(self) -> bool:
+        """True while the vehicle is deliberately descending to land (LAND, RTL's or a mission's)."""
+        if self.landed:
+            return False
+        if self.mode_id is ModeId.LAND:
             return True
+        if self.mode_id is ModeId.RTL:
+            return self.rtl.phase == "land"
         return self.mode_id is ModeId.AUTO and self.mission.landing
 
     def _on_touchdown(self) -> None:
         """The land detector fired: a deliberate landing ends disarmed, as in ArduCopter."""
         if self.mode_id is ModeId.AUTO:
             self.mission.on_landed(self)
-        if self._landing() or self.mode_id is ModeId.AUTO:
+        if self.mode_id in (ModeId.LAND, ModeId.RTL, ModeId.AUTO):
             self.on_landed_after_landing()
 
     def on_landed_after_landing(self) -> None:

@@ -10,7 +10,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import math
+
 from sitl.autopilot.modes import ModeId
+from sitl.core.frames import quat_from_euler
 from sitl.physics.model import QuadModel, VehicleState
 from sitl.physics.params import VehicleParams
 
@@ -29,12 +32,14 @@ class Scenario:
     rocket_loaded: bool = True
 
 
-def make_scenario(name: str, vehicle: VehicleParams) -> Scenario:
-    """The named scenario for ``vehicle`` (ValueError if unknown)."""
+def make_scenario(name: str, vehicle: VehicleParams, yaw_deg: float = 0.0) -> Scenario:
+    """The named scenario for ``vehicle``, nose at ``yaw_deg`` (ValueError if unknown)."""
+    q = quat_from_euler(0.0, 0.0, math.radians(yaw_deg))
     if name == "ground":
-        return Scenario(name, VehicleState(landed=True), False, ModeId.STABILIZE)
+        return Scenario(name, VehicleState(q_wxyz=q, landed=True), False, ModeId.STABILIZE)
     if name == "hover50":
         model = QuadModel.create(vehicle, rocket_loaded=True)
-        state = VehicleState(pos_ned_m=(0.0, 0.0, -HOVER_ALT_M), rotor_radps=model.hover_rotor_speeds())
+        state = VehicleState(pos_ned_m=(0.0, 0.0, -HOVER_ALT_M), q_wxyz=q,
+                             rotor_radps=model.hover_rotor_speeds())
         return Scenario(name, state, True, ModeId.GUIDED)
     raise ValueError(f"unknown scenario {name!r} (known: {', '.join(SCENARIOS)})")

@@ -21,6 +21,7 @@ from typing import Any, Callable, Sequence
 
 from sitl.autopilot.autopilot import Autopilot
 from sitl.autopilot.events import LaunchEvent, LaunchReportComplete, RocketImpact, Severity, StatusText
+from sitl.core.frames import ned_to_body
 from sitl.core.geo import GeoPoint
 from sitl.physics.battery import BatteryState, battery_update, rotor_shaft_power_w
 from sitl.physics.energy import Energy, mechanical_energy
@@ -29,6 +30,7 @@ from sitl.physics.launch import (
 )
 from sitl.physics.model import QuadModel, StepStatus, VehicleState, step
 from sitl.physics.params import VehicleParams
+from sitl.physics.rigid_body import aero_force_frd
 from sitl.physics.rocket import RocketState, rocket_step
 from sitl.runtime.launch_report import LaunchMonitor, LaunchReport
 from sitl.runtime.scenarios import Scenario, make_scenario
@@ -73,6 +75,8 @@ class Simulation:
         ``"ground"`` (default) or ``"hover50"`` (see :mod:`sitl.runtime.scenarios`).
     home:
         Geodetic position of the NED origin.
+    home_yaw_deg:
+        Heading the scenarios start with (degrees from north).
     param_overrides:
         Autopilot parameters that differ from their defaults (e.g. the vehicle file's).
     physics_rate_hz, control_rate_hz:
@@ -84,7 +88,8 @@ class Simulation:
     """
 
     def __init__(self, vehicle: VehicleParams, *, scenario: str = "ground",
-                 home: GeoPoint = DEFAULT_HOME, param_overrides: dict[str, float] | None = None,
+                 home: GeoPoint = DEFAULT_HOME, home_yaw_deg: float = 0.0,
+                 param_overrides: dict[str, float] | None = None,
                  physics_rate_hz: float = 1000.0, control_rate_hz: float = 400.0,
                  autopilot: bool = True, initial_state: VehicleState | None = None) -> None:
         if not 50.0 <= physics_rate_hz <= 100000.0:
@@ -95,7 +100,8 @@ class Simulation:
         self.home = home
         self.dt_us = int(round(1e6 / physics_rate_hz))
         self.control_period_us = int(round(1e6 / control_rate_hz))
-        self.scenario = make_scenario(scenario, vehicle)
+        self.home_yaw_deg = home_yaw_deg
+        self.scenario = make_scenario(scenario, vehicle, home_yaw_deg)
         self._initial_state = initial_state
         self.autopilot: Autopilot | None = (
             Autopilot(vehicle, home, param_overrides) if autopilot else None)
@@ -112,7 +118,7 @@ class Simulation:
         the rocket is reloaded, the battery full, any launch forgotten.
         """
         if scenario is not None:
-            self.scenario = make_scenario(scenario, self.vehicle)
+            self.scenario = make_scenario(scenario, self.vehicle, self.home_yaw_deg)
         sc: Scenario = self.scenario
         self.rocket_loaded = sc.rocket_loaded
         self.model = QuadModel.create(self.vehicle, self.rocket_loaded)
@@ -155,6 +161,24 @@ class Simulation:
         s, m = self.state, self.model
         return mechanical_energy(m.mass.mass_kg, m.mass.inertia_kgm2, self.vehicle.gravity_mps2,
                                  s.pos_ned_m, s.vel_ned_mps, s.omega_frd_radps)
+
+    def specific_force_frd(self) -> tuple[float, float, float]:
+        """What an accelerometer reads now: non-gravitational force / mass, body frame (m/s²)."""
+        s, m = self.state, self.model
+        force, _ = m.rotors.wrench(s.rotor_radps)
+        fx, fy, fz = force
+        if self._recoil is not None and self.t_us < self._recoil_end_us:
+            e = self._recoil.wrench(s.q_wxyz).force_frd_n
+            fx, fy, fz = fx + e[0], fy + e[1], fz + e[2]
+        if m.body.aero_enabled:
+            ax, ay, az = aero_force_frd(s.as_x13(), m.body.aero)
+            fx, fy, fz = fx + ax, fy + ay, fz + az
+        if s.landed:
+            # The ground pushes back: at rest the accelerometer reads -g along the vertical.
+            g = ned_to_body(s.q_wxyz, (0.0, 0.0, -self.vehicle.gravity_mps2))
+            return g
+        inv = 1.0 / m.mass.mass_kg
+        return (fx * inv, fy * inv, fz * inv)
 
     def set_throttle(self, throttle: Sequence[float]) -> None:
         """Motor throttles (4 values, 0..1) held until changed (without an autopilot)."""

@@ -1,0 +1,171 @@
+"""``sitl``: the simulator as a MAVLink vehicle on UDP (the composition root).
+
+    sitl [--vehicle FILE.yaml] [--scenario ground|hover50] [--home LAT,LON,ALT_M,YAW_DEG]
+         [--instance N] [--out udp:HOST:PORT ...] [--speedup FACTOR|max] [--tlog FILE]
+         [--signing-passphrase TEXT] [--unsigned-out udp:HOST:PORT ...] [--duration S]
+
+Defaults: the shipped vehicle, ``ground``, home at Pociūnai airfield, outputs
+``udp:127.0.0.1:14550`` (ground stations) and ``udp:127.0.0.1:14540`` (API
+clients), real time.  ``--instance N`` adds 10·N to the default ports and N to
+the system id (1).  Each output sends from its own local socket, bound to
+loopback unless ``--bind`` says otherwise, and answers whoever writes to it.
+Exit status: 0 after ``--duration`` or Ctrl-C, 2 for bad arguments or a bad
+vehicle file, 1 if the physics diverged.
+"""
+
+from __future__ import annotations
+
+import argparse
+import logging
+import math
+import signal
+import sys
+from pathlib import Path
+
+from sitl.config import load_vehicle
+from sitl.core.geo import GeoPoint
+from sitl.errors import ConfigError, ParamError
+from sitl.mavlink.link import Link, signing_key
+from sitl.mavlink.tlog import TlogWriter
+from sitl.mavlink.transport import UdpTransport, parse_endpoint
+from sitl.mavlink.vehicle import MavlinkVehicle
+from sitl.runtime.clock import make_clock, unix_time_s
+from sitl.runtime.runner import Runner
+from sitl.runtime.scenarios import SCENARIOS
+from sitl.runtime.simulation import DEFAULT_HOME, Simulation, SimulationStatus
+
+log = logging.getLogger("sitl")
+
+GCS_PORT, API_PORT = 14550, 14540
+
+
+def _home(text: str) -> tuple[GeoPoint, float]:
+    parts = text.split(",")
+    if len(parts) not in (3, 4):
+        raise argparse.ArgumentTypeError("expected LAT,LON,ALT_M[,YAW_DEG]")
+    try:
+        values = [float(p) for p in parts]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not numbers: {text!r}") from None
+    lat, lon, alt = values[:3]
+    yaw = values[3] if len(values) == 4 else 0.0
+    if not all(math.isfinite(v) for v in values) or abs(lat) > 90 or abs(lon) > 180 or abs(alt) > 10000:
+        raise argparse.ArgumentTypeError(f"home out of range: {text!r}")
+    return GeoPoint(lat, lon, alt), yaw
+
+
+def _speedup(text: str) -> float | None:
+    if text == "max":
+        return None
+    try:
+        v = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError("expected a positive number or 'max'") from None
+    if not (math.isfinite(v) and 0.01 <= v <= 10000):
+        raise argparse.ArgumentTypeError("speed-up must be between 0.01 and 10000, or 'max'")
+    return v
+
+
+def _endpoint(text: str) -> tuple[str, int]:
+    try:
+        return parse_endpoint(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="sitl", description="MAVLink SITL of the study's rocket-launching quadcopter.",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="Connect a ground station: mavproxy.py --master udpin:127.0.0.1:14550 "
+               "(QGroundControl listens on 14550 by itself).")
+    p.add_argument("--vehicle", default="default", help="vehicle YAML file or shipped name (default: default)")
+    p.add_argument("--scenario", choices=SCENARIOS, default="ground", help="initial state (default: ground)")
+    p.add_argument("--home", type=_home, default=None,
+                   help="home as LAT,LON,ALT_M[,YAW_DEG] (default: Pociunai airfield 54.648056,24.061944,46)")
+    p.add_argument("--instance", type=int, default=0, help="N: ports +10·N, system id 1+N (default 0)")
+    p.add_argument("--out", type=_endpoint, action="append", default=None, metavar="udp:HOST:PORT",
+                   help="send MAVLink here (repeatable; replaces the defaults 14550 and 14540)")
+    p.add_argument("--unsigned-out", type=_endpoint, action="append", default=[], metavar="udp:HOST:PORT",
+                   help="an output that accepts unsigned messages even with signing on (for MAVSDK)")
+    p.add_argument("--bind", default=None, help="local address of the output sockets (default: loopback)")
+    p.add_argument("--speedup", type=_speedup, default=1.0, metavar="FACTOR|max",
+                   help="simulated seconds per wall second, or 'max' (default 1)")
+    p.add_argument("--tlog", type=Path, default=None, help="record every message sent and received")
+    p.add_argument("--signing-passphrase", default=None, metavar="TEXT",
+                   help="MAVLink 2 signing with key SHA-256(TEXT), as MAVProxy's 'signing setup'")
+    p.add_argument("--duration", type=float, default=None, metavar="S",
+                   help="stop after S simulated seconds (default: run until Ctrl-C)")
+    p.add_argument("--verbose", "-v", action="store_true", help="log more")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING,
+                        format="%(name)s: %(message)s")
+    if not 0 <= args.instance <= 200:
+        parser.error("--instance must be 0..200")
+    if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
+        parser.error("--duration must be a positive number of seconds")
+    try:
+        cfg = load_vehicle(args.vehicle)
+    except ConfigError as exc:
+        print(f"sitl: {exc}", file=sys.stderr)
+        return 2
+    home, yaw = args.home or (DEFAULT_HOME, 0.0)
+    sysid = 1 + args.instance
+    try:
+        sim = Simulation(cfg.vehicle, scenario=args.scenario, home=home, home_yaw_deg=yaw,
+                         param_overrides=cfg.param_overrides)
+    except ParamError as exc:
+        print(f"sitl: {cfg.source}: params: {exc}", file=sys.stderr)
+        return 2
+    outs = args.out or [("127.0.0.1", GCS_PORT + 10 * args.instance), ("127.0.0.1", API_PORT + 10 * args.instance)]
+    outs = [o for o in outs if o not in args.unsigned_out]
+    clock = make_clock(args.speedup)
+    links = []
+    tlog = None
+    try:
+        if args.tlog is not None:
+            stream = open(args.tlog, "wb")  # noqa: SIM115 - closed in finally
+            tlog = TlogWriter(stream, lambda: vehicle.unix_us())
+        for i, (remote, trusted) in enumerate([(o, False) for o in outs] + [(o, True) for o in args.unsigned_out]):
+            t = UdpTransport(remote, args.bind, name=f"udp:{remote[0]}:{remote[1]}")
+            t.open()
+            links.append(Link(t, sysid, index=i, tlog=tlog, trusted=trusted))
+    except OSError as exc:
+        print(f"sitl: cannot open the outputs: {exc}", file=sys.stderr)
+        for link in links:
+            link.close()
+        return 2
+    vehicle = MavlinkVehicle(sim, links, sysid, clock.link_us, unix_time_s)
+    if args.signing_passphrase:
+        for link in links:
+            link.enable_signing(signing_key(args.signing_passphrase), unix_time_s())
+    runner = Runner(sim, clock, [vehicle])
+    signal.signal(signal.SIGINT, lambda *_: runner.request_stop())
+    signal.signal(signal.SIGTERM, lambda *_: runner.request_stop())
+    targets = " and ".join(f"udp:{h}:{p}" for h, p in outs + list(args.unsigned_out))
+    speed = "as fast as possible" if args.speedup is None else f"{args.speedup:g}x real time"
+    print(f"sitl: vehicle '{cfg.name}' ({cfg.vehicle.launcher.recoil_model} recoil), scenario "
+          f"{args.scenario}, system {sysid}, {speed}; MAVLink to {targets}; connect with: "
+          f"mavproxy.py --master udpin:{outs[0][0] if outs else '127.0.0.1'}:{outs[0][1] if outs else GCS_PORT}",
+          flush=True)
+    try:
+        stats = runner.run(args.duration)
+    finally:
+        vehicle.close()
+        if tlog is not None:
+            tlog.close()
+    print(f"sitl: stopped after {stats.sim_s:.1f} s simulated in {stats.wall_s:.1f} s "
+          f"({stats.real_time_factor:.1f}x)", flush=True)
+    if sim.status is not SimulationStatus.RUNNING:
+        print(f"sitl: {sim.status_reason}", file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

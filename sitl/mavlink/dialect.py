@@ -1,0 +1,39 @@
+"""The MAVLink dialect: pymavlink's ``ardupilotmega`` (common.xml plus ArduPilot's).
+
+We identify as ArduPilot (BRIEF §4), so ArduPilot's dialect is the one whose
+messages MAVProxy and Mission Planner may send us.  MAVLink 2 framing; every
+parser is robust (bad bytes become ``BAD_DATA``, never an exception).
+"""
+
+from __future__ import annotations
+
+from pymavlink.dialects.v20 import ardupilotmega as mavlink2
+
+MAV = mavlink2
+
+# Identity (BRIEF §4, mavlink_checklist §1-2).
+MAV_TYPE_QUADROTOR = MAV.MAV_TYPE_QUADROTOR
+MAV_TYPE_ROCKET = MAV.MAV_TYPE_ROCKET
+MAV_AUTOPILOT_ARDUPILOTMEGA = MAV.MAV_AUTOPILOT_ARDUPILOTMEGA
+COMPONENT_AUTOPILOT = MAV.MAV_COMP_ID_AUTOPILOT1
+#: The rocket's system id is the vehicle's plus this (101 for instance 0).
+ROCKET_SYSID_OFFSET = 100
+
+MAV_CMD_LAUNCH = MAV.MAV_CMD_USER_1  # 31010
+MAV_CMD_RESET = MAV.MAV_CMD_USER_2   # 31011
+
+
+def new_codec(sysid: int, compid: int = COMPONENT_AUTOPILOT) -> "MAV.MAVLink":
+    """A MAVLink encoder/decoder with its own sequence numbers and signing state."""
+    codec = MAV.MAVLink(None, srcSystem=sysid, srcComponent=compid, use_native=False)
+    codec.robust_parsing = True
+    return codec
+
+
+def reset_parser(codec: "MAV.MAVLink") -> None:
+    """Forget partial bytes: each UDP datagram is parsed on its own, so a truncated
+    frame in one datagram cannot swallow the start of the next."""
+    codec.buf = bytearray()
+    codec.buf_index = 0
+    codec.expected_length = MAV.HEADER_LEN_V1 + 2
+    codec.have_prefix_error = False

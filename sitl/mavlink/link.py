@@ -1,0 +1,139 @@
+"""A MAVLink link: a transport plus codecs, signing and logging.
+
+Each link has its own codec per system id it speaks for (the vehicle, and the
+rocket after a launch), so sequence numbers and signing timestamps are per
+link, as MAVLink requires.  Received datagrams are parsed one by one; bad bytes
+become counted ``BAD_DATA`` and are dropped.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import logging
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from sitl.mavlink.dialect import MAV, new_codec, reset_parser
+from sitl.mavlink.tlog import TlogWriter
+from sitl.mavlink.transport import Address
+
+log = logging.getLogger(__name__)
+
+#: Seconds from the Unix epoch to MAVLink signing's epoch (2015-01-01).
+SIGNING_EPOCH_S = 1420070400
+#: Messages accepted unsigned on a signed link (harmless; lets a GCS be seen).
+UNSIGNED_ALLOWED = {MAV.MAVLINK_MSG_ID_HEARTBEAT, MAV.MAVLINK_MSG_ID_RADIO_STATUS}
+
+
+def signing_key(passphrase: str) -> bytes:
+    """The 32-byte key MAVProxy's ``signing setup <passphrase>`` uses: SHA-256 of it."""
+    return hashlib.sha256(passphrase.encode("utf-8")).digest()
+
+
+@dataclass
+class LinkStats:
+    """Counters a test or a person can read."""
+
+    datagrams: int = 0
+    messages: int = 0
+    bad_data: int = 0
+    sent: int = 0
+
+
+@dataclass(eq=False)  # compared and hashed by identity: links are keys of per-link tables
+class Link:
+    """One output (see :mod:`sitl.mavlink.transport`) and its codecs."""
+
+    transport: Any
+    sysid: int
+    index: int = 0
+    tlog: TlogWriter | None = None
+    trusted: bool = False
+    stats: LinkStats = field(default_factory=LinkStats)
+    _codecs: dict = field(default_factory=dict)
+    _signing: tuple | None = None
+
+    @property
+    def name(self) -> str:
+        return getattr(self.transport, "name", "") or f"link{self.index}"
+
+    def codec(self, sysid: int | None = None) -> "MAV.MAVLink":
+        """The codec speaking for ``sysid`` (the vehicle by default)."""
+        sid = self.sysid if sysid is None else sysid
+        c = self._codecs.get(sid)
+        if c is None:
+            c = new_codec(sid)
+            if self._signing is not None:
+                self._apply_signing(c, *self._signing)
+            self._codecs[sid] = c
+        return c
+
+    # --- signing -------------------------------------------------------------------
+
+    def enable_signing(self, key: bytes, unix_time_s: float) -> None:
+        """Sign everything sent; reject unsigned or badly signed input (unless trusted)."""
+        self._signing = (key, unix_time_s)
+        for c in list(self._codecs.values()) or [self.codec()]:
+            self._apply_signing(c, key, unix_time_s)
+
+    def disable_signing(self) -> None:
+        self._signing = None
+        for c in self._codecs.values():
+            c.signing.secret_key = None
+            c.signing.sign_outgoing = False
+            c.signing.allow_unsigned_callback = None
+
+    @property
+    def signing_enabled(self) -> bool:
+        return self._signing is not None
+
+    def _apply_signing(self, codec: "MAV.MAVLink", key: bytes, unix_time_s: float) -> None:
+        s = codec.signing
+        s.secret_key = key
+        s.sign_outgoing = True
+        s.link_id = self.index & 0xFF
+        s.timestamp = max(s.timestamp, int((unix_time_s - SIGNING_EPOCH_S) * 1e5))
+        s.allow_unsigned_callback = (lambda _mav, _id: True) if self.trusted else \
+            (lambda _mav, msg_id: msg_id in UNSIGNED_ALLOWED)
+
+    def signing_counters(self) -> dict[str, int]:
+        s = self.codec().signing
+        return {"goodsig": s.goodsig_count, "badsig": s.badsig_count, "unsigned": s.unsigned_count,
+                "rejected": s.reject_count}
+
+    # --- traffic -------------------------------------------------------------------
+
+    def receive(self, link_us: int) -> list[tuple[Any, Address]]:
+        """Parse every waiting datagram; good messages with their sender."""
+        codec = self.codec()
+        out = []
+        for data, addr in self.transport.receive(link_us):
+            self.stats.datagrams += 1
+            reset_parser(codec)
+            try:
+                msgs = codec.parse_buffer(data) or []
+            except Exception:  # noqa: BLE001 - a peer's bytes must never stop the vehicle
+                log.exception("unexpected parser failure on %s", self.name)
+                self.stats.bad_data += 1
+                continue
+            for m in msgs:
+                if m.get_type() == "BAD_DATA":
+                    self.stats.bad_data += 1
+                    continue
+                self.stats.messages += 1
+                if self.tlog is not None:
+                    self.tlog.write(bytes(m.get_msgbuf()), m.get_msgId())
+                out.append((m, addr))
+        return out
+
+    def send(self, msg: Any, addr: Address | None, link_us: int, sysid: int | None = None) -> None:
+        """Pack ``msg`` and send it to ``addr`` (None: every destination)."""
+        data = msg.pack(self.codec(sysid))
+        for a in ([addr] if addr is not None else self.transport.destinations(link_us)):
+            self.transport.send(data, a)
+        self.stats.sent += 1
+        if self.tlog is not None:
+            self.tlog.write(data, msg.get_msgId())
+
+    def close(self) -> None:
+        self.transport.close()

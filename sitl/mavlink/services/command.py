@@ -1,0 +1,297 @@
+"""COMMAND_LONG and COMMAND_INT → one COMMAND_ACK each; also the SET_MODE message.
+
+Both forms are normalised into a :class:`CommandRequest` and dispatched through a
+table keyed by MAV_CMD.  Exactly one COMMAND_ACK answers each command (and each
+retransmission), addressed to the sender.  A retransmission, the same command
+with the same parameters right after the first from the same sender within 1 s
+(MAVSDK retries with ``confirmation`` 0), is answered with the same result and
+not executed again.  Unknown commands: UNSUPPORTED.  Refusals come with a
+STATUSTEXT that says why.
+
+The launch command, ``MAV_CMD_USER_1`` (31010):
+    param1 rocket velocity relative to the launcher (m/s);
+    param2 recoil model (0 the vehicle's, 1 thesis, 2 momentum);
+    param3 recoil fraction (0 or NaN: the vehicle's);
+    param4 pulse duration in s (0 or NaN: the vehicle's; < 0: an impulse);
+    param5 the thesis model's open-loop window in s (0 or NaN: the vehicle's).
+ACCEPTED when the rocket has left; DENIED for bad or infeasible values,
+TEMPORARILY_REJECTED when the vehicle's state forbids it (disarmed, landed,
+too low, wrong mode).  The scenario reset, ``MAV_CMD_USER_2`` (31011):
+param1 0 the current scenario, 1 ``ground``, 2 ``hover50``.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from sitl.autopilot.autopilot import Outcome, Result, launch_overrides
+from sitl.autopilot.events import Severity
+from sitl.autopilot.modes import ModeId
+from sitl.core.geo import GeoPoint
+from sitl.mavlink.dialect import MAV, MAV_CMD_LAUNCH, MAV_CMD_RESET
+from sitl.mavlink.services.base import REPLY, Context, Inbound, Out, statustext, targets_us
+
+log = logging.getLogger(__name__)
+
+DUPLICATE_WINDOW_US = 1_000_000
+FORCE_MAGIC = (21196.0, 2989.0)
+RESET_SCENARIOS = {0: None, 1: "ground", 2: "hover50"}
+GLOBAL_AMSL_FRAMES = (MAV.MAV_FRAME_GLOBAL, MAV.MAV_FRAME_GLOBAL_INT)
+GLOBAL_RELATIVE_FRAMES = (MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT, MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
+                          MAV.MAV_FRAME_GLOBAL_TERRAIN_ALT, MAV.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT)
+
+
+def unset(v: float) -> bool:
+    """0 or NaN: "not given" (ArduPilot-identity clients send 0, others NaN)."""
+    return v == 0.0 or math.isnan(v)
+
+
+@dataclass(frozen=True, slots=True)
+class CommandRequest:
+    """A COMMAND_LONG or COMMAND_INT, normalised.  For COMMAND_INT, p5/p6 are x/y as sent."""
+
+    command: int
+    p: tuple[float, float, float, float, float, float, float]
+    frame: int | None
+    is_int: bool
+
+    def lat_lon_deg(self) -> tuple[float, float]:
+        """param5/param6 as degrees (COMMAND_INT carries them ×1e7)."""
+        if self.is_int:
+            return self.p[4] / 1e7, self.p[5] / 1e7
+        return self.p[4], self.p[5]
+
+
+class CommandService:
+    """Executes commands against the simulation and acknowledges them."""
+
+    def __init__(self, telemetry: Any) -> None:
+        self.telemetry = telemetry
+        self._last: dict[tuple[int, int], tuple[tuple, int, int]] = {}
+        self.executed = 0
+        self.duplicates = 0
+        self._table: dict[int, Callable[[CommandRequest, Inbound, Context], tuple[Outcome, list[Out]]]] = {
+            MAV.MAV_CMD_COMPONENT_ARM_DISARM: self._arm_disarm,
+            MAV.MAV_CMD_DO_SET_MODE: self._set_mode,
+            MAV.MAV_CMD_NAV_TAKEOFF: self._takeoff,
+            MAV.MAV_CMD_NAV_LAND: lambda r, i, c: (c.sim.autopilot.set_mode(ModeId.LAND), []),
+            MAV.MAV_CMD_NAV_RETURN_TO_LAUNCH: lambda r, i, c: (c.sim.autopilot.set_mode(ModeId.RTL), []),
+            MAV.MAV_CMD_NAV_LOITER_UNLIM: lambda r, i, c: (c.sim.autopilot.set_mode(ModeId.LOITER), []),
+            MAV.MAV_CMD_MISSION_START: self._mission_start,
+            MAV.MAV_CMD_DO_REPOSITION: self._reposition,
+            MAV.MAV_CMD_DO_CHANGE_SPEED: self._change_speed,
+            MAV.MAV_CMD_DO_SET_HOME: self._set_home,
+            MAV.MAV_CMD_GET_HOME_POSITION: self._request(MAV.MAVLINK_MSG_ID_HOME_POSITION),
+            MAV.MAV_CMD_REQUEST_AUTOPILOT_CAPABILITIES: self._request(MAV.MAVLINK_MSG_ID_AUTOPILOT_VERSION),
+            MAV.MAV_CMD_SET_MESSAGE_INTERVAL: self._set_interval,
+            MAV.MAV_CMD_GET_MESSAGE_INTERVAL: self._get_interval,
+            MAV.MAV_CMD_REQUEST_MESSAGE: self._request_message,
+            MAV.MAV_CMD_DO_SET_MISSION_CURRENT: self._set_mission_current,
+            MAV_CMD_LAUNCH: self._launch,
+            MAV_CMD_RESET: self._reset,
+        }
+
+    # --- inbound -------------------------------------------------------------------
+
+    def on_COMMAND_LONG(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        req = CommandRequest(m.command, (m.param1, m.param2, m.param3, m.param4, m.param5, m.param6, m.param7),
+                             None, False)
+        return self._handle(req, inb, ctx)
+
+    def on_COMMAND_INT(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        req = CommandRequest(m.command, (m.param1, m.param2, m.param3, m.param4, float(m.x), float(m.y), m.z),
+                             m.frame, True)
+        return self._handle(req, inb, ctx)
+
+    def on_SET_MODE(self, inb: Inbound, ctx: Context) -> list[Out]:
+        """SET_MODE (#11), which QGC's PX4 plugin uses; acknowledged like ArduPilot does (command 11)."""
+        m = inb.msg
+        if m.target_system not in (0, ctx.sysid):
+            return []
+        if not m.base_mode & MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+            out = Outcome(Result.DENIED, "SET_MODE: only custom (ArduCopter) modes are supported")
+        else:
+            out = ctx.sim.autopilot.set_mode(m.custom_mode)
+        return self._ack(MAV.MAVLINK_MSG_ID_SET_MODE, out, inb) + self._explain(out)
+
+    def _handle(self, req: CommandRequest, inb: Inbound, ctx: Context) -> list[Out]:
+        source = (inb.src_system, inb.src_component)
+        key = (req.command, req.p, req.frame, req.is_int)
+        last = self._last.get(source)
+        if last is not None and last[0] == key and ctx.link_us - last[2] < DUPLICATE_WINDOW_US:
+            self.duplicates += 1
+            return self._ack(req.command, Outcome(Result(last[1])), inb)
+        handler = self._table.get(req.command)
+        if handler is None:
+            outcome, extra = Outcome(Result.UNSUPPORTED, ""), []
+        elif ctx.sim.autopilot is None:
+            outcome, extra = Outcome(Result.TEMPORARILY_REJECTED, "no autopilot"), []
+        else:
+            outcome, extra = handler(req, inb, ctx)
+            self.executed += 1
+        self._last[source] = (key, int(outcome.result), ctx.link_us)
+        return self._ack(req.command, outcome, inb) + extra + self._explain(outcome)
+
+    @staticmethod
+    def _ack(command: int, outcome: Outcome, inb: Inbound) -> list[Out]:
+        ack = MAV.MAVLink_command_ack_message(command, int(outcome.result), 0, 0, inb.src_system,
+                                              inb.src_component)
+        return [Out(ack, REPLY)]
+
+    @staticmethod
+    def _explain(outcome: Outcome) -> list[Out]:
+        if outcome.ok or not outcome.reason:
+            return []
+        return [Out(m, REPLY) for m in statustext(Severity.WARNING, outcome.reason)]
+
+    # --- handlers ------------------------------------------------------------------
+
+    def _arm_disarm(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        ap = ctx.sim.autopilot
+        force = r.p[1] in FORCE_MAGIC
+        if r.p[0] == 1.0:
+            return ap.arm(force), []
+        if r.p[0] == 0.0:
+            return ap.disarm(force), []
+        return Outcome(Result.DENIED, f"arm/disarm: param1 must be 0 or 1, got {r.p[0]}"), []
+
+    def _set_mode(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        base, custom = r.p[0], r.p[1]
+        if not (math.isfinite(base) and math.isfinite(custom)):
+            return Outcome(Result.DENIED, "DO_SET_MODE: parameters not finite"), []
+        if not int(base) & MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED:
+            return Outcome(Result.DENIED, "DO_SET_MODE: only custom (ArduCopter) modes are supported"), []
+        if custom != int(custom):
+            return Outcome(Result.DENIED, f"DO_SET_MODE: mode {custom} is not a whole number"), []
+        return ctx.sim.autopilot.set_mode(int(custom)), []
+
+    def _takeoff(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        ap = ctx.sim.autopilot
+        alt = r.p[6]
+        if r.is_int and r.frame in GLOBAL_AMSL_FRAMES and math.isfinite(alt):
+            alt -= ap.local.home.alt_m - ap.home_ned[2]
+        if unset(alt):
+            alt = max(ap.params.get("PILOT_TKOFF_ALT") / 100.0, 2.5)
+        return ap.takeoff(alt), []
+
+    def _mission_start(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        first = r.p[0]
+        if not math.isfinite(first) or first < 0:
+            return Outcome(Result.DENIED, f"MISSION_START: bad first item {first}"), []
+        return ctx.sim.autopilot.start_mission(int(first) if first else None), []
+
+    def _reposition(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        ap = ctx.sim.autopilot
+        if r.is_int and r.frame not in GLOBAL_AMSL_FRAMES + GLOBAL_RELATIVE_FRAMES:
+            return Outcome(Result.UNSUPPORTED_FRAME, f"DO_REPOSITION: frame {r.frame} not supported"), []
+        lat, lon = r.lat_lon_deg()
+        pos = ap.position()
+        if (math.isnan(lat) or math.isnan(lon) or (lat == 0.0 and lon == 0.0)
+                or (r.is_int and abs(r.p[4]) >= 2**31 - 1)):
+            n, e = pos[0], pos[1]
+        elif not (math.isfinite(lat) and math.isfinite(lon) and abs(lat) <= 90 and abs(lon) <= 180):
+            return Outcome(Result.DENIED, f"DO_REPOSITION: bad position {lat}, {lon}"), []
+        else:
+            n, e, _ = ap.local.geodetic_to_ned(GeoPoint(lat, lon, ap.local.home.alt_m))
+        alt = r.p[6]
+        if math.isnan(alt):
+            down = pos[2]
+        elif not math.isfinite(alt):
+            return Outcome(Result.DENIED, "DO_REPOSITION: altitude not finite"), []
+        elif r.frame in GLOBAL_RELATIVE_FRAMES:
+            down = ap.home_ned[2] - alt
+        else:
+            down = -(alt - ap.local.home.alt_m)
+        if int(r.p[1]) & 1 if math.isfinite(r.p[1]) else False:  # MAV_DO_REPOSITION_FLAGS_CHANGE_MODE
+            out = ap.set_mode(ModeId.GUIDED)
+            if not out.ok:
+                return out, []
+        speed = r.p[0] if math.isfinite(r.p[0]) and r.p[0] > 0 else None
+        yaw = math.radians(r.p[3]) if math.isfinite(r.p[3]) else None
+        return ap.goto((n, e, down), speed, yaw), []
+
+    def _change_speed(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        speed = r.p[1]
+        if math.isfinite(speed) and speed < 0:  # -1: no change
+            return Outcome(Result.ACCEPTED), []
+        return ctx.sim.autopilot.set_nav_speed(speed), []
+
+    def _set_home(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        ap = ctx.sim.autopilot
+        if r.p[0] == 1.0:
+            p = ap.position()
+            target = (p[0], p[1], 0.0)
+        else:
+            lat, lon = r.lat_lon_deg()
+            alt = r.p[6]
+            if not all(math.isfinite(v) for v in (lat, lon, alt)) or abs(lat) > 90 or abs(lon) > 180:
+                return Outcome(Result.DENIED, "DO_SET_HOME: position not valid"), []
+            target = ap.local.geodetic_to_ned(GeoPoint(lat, lon, alt))
+        out = ap.set_home(target)
+        extra = [Out(m) for m in self.telemetry.encode(MAV.MAVLINK_MSG_ID_HOME_POSITION, ctx) or []]
+        return out, extra
+
+    def _request(self, msg_id: int):
+        def handler(r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+            msgs = self.telemetry.encode(msg_id, ctx)
+            return Outcome(Result.ACCEPTED), [Out(m, REPLY) for m in msgs or []]
+        return handler
+
+    def _request_message(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        msg_id = r.p[0]
+        if not math.isfinite(msg_id) or msg_id != int(msg_id) or msg_id < 0:
+            return Outcome(Result.DENIED, f"REQUEST_MESSAGE: bad message id {msg_id}"), []
+        msgs = self.telemetry.encode(int(msg_id), ctx)
+        if msgs is None:
+            return Outcome(Result.UNSUPPORTED), []
+        return Outcome(Result.ACCEPTED), [Out(m, REPLY) for m in msgs]
+
+    def _set_interval(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        msg_id, interval = r.p[0], r.p[1]
+        if not (math.isfinite(msg_id) and math.isfinite(interval)) or msg_id != int(msg_id):
+            return Outcome(Result.DENIED, "SET_MESSAGE_INTERVAL: parameters not valid"), []
+        if not self.telemetry.set_interval(inb.link, int(msg_id), interval):
+            return Outcome(Result.UNSUPPORTED), []
+        return Outcome(Result.ACCEPTED), []
+
+    def _get_interval(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        msg_id = r.p[0]
+        if not math.isfinite(msg_id) or msg_id != int(msg_id):
+            return Outcome(Result.DENIED, "GET_MESSAGE_INTERVAL: bad message id"), []
+        interval = self.telemetry.interval(inb.link, int(msg_id))
+        if interval is None:
+            return Outcome(Result.UNSUPPORTED), []
+        return Outcome(Result.ACCEPTED), [Out(MAV.MAVLink_message_interval_message(int(msg_id), interval), REPLY)]
+
+    def _set_mission_current(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        seq = r.p[0]
+        if not math.isfinite(seq) or seq != int(seq):
+            return Outcome(Result.DENIED, f"bad mission item {seq}"), []
+        return ctx.sim.autopilot.set_mission_current(int(seq)), []
+
+    def _launch(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        overrides = launch_overrides(r.p[1], r.p[2], r.p[3], r.p[4])
+        outcome = ctx.sim.launch(r.p[0], **overrides)
+        if outcome.accepted:
+            return Outcome(Result.ACCEPTED), []
+        ref = outcome.refusal
+        # The simulation already said why on STATUSTEXT ("Launch refused: ...").
+        return Outcome(Result.TEMPORARILY_REJECTED if ref.temporary else Result.DENIED), []
+
+    def _reset(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
+        code = r.p[0]
+        if not math.isfinite(code) or int(code) not in RESET_SCENARIOS or code != int(code):
+            return Outcome(Result.DENIED, f"reset: unknown scenario code {code} (0 current, 1 ground, "
+                                          "2 hover50)"), []
+        ctx.sim.reset(RESET_SCENARIOS[int(code)])
+        ctx.sim.autopilot.status(f"Reset to scenario {ctx.sim.scenario.name}", Severity.NOTICE)
+        return Outcome(Result.ACCEPTED), []

@@ -1,0 +1,78 @@
+"""Events from the simulation and autopilot → messages for every link.
+
+* StatusText → STATUSTEXT (chunked past 50 characters);
+* MissionCurrent → MISSION_CURRENT; MissionReached → MISSION_ITEM_REACHED;
+* a launch → at once the state *just after* the separation (LOCAL_POSITION_NED,
+  GLOBAL_POSITION_INT, ATTITUDE, ATTITUDE_QUATERNION, HIGHRES_IMU, stamped with
+  the launch time), so a tool reads the recoil without waiting for a stream
+  period, and the launch report as NAMED_VALUE_FLOAT (below), sent again when
+  the report is complete.
+
+Launch report names (NAMED_VALUE_FLOAT, SI units, degrees for angles)::
+
+    LR_VR      rocket velocity relative to the launcher (m/s)
+    LR_QSPEED  the quadcopter's recoil speed |Δv| (momentum) or the study's v_q0 (thesis)
+    LR_VN, LR_VE, LR_VD   the quadcopter's velocity change, NED (m/s)
+    LR_PITCH   largest pitch change (deg)     LR_TILT   largest tilt (deg)
+    LR_ALTLOSS largest altitude loss (m)      LR_DRIFT  largest horizontal drift (m)
+    LR_RECOV   recovery time (s; -1 not recovered)
+    LR_IMPN, LR_IMPE   the rocket's impact point, NED from home (m; sent once known)
+    LR_DONE    1 when the report is final
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from sitl.autopilot.events import (
+    LaunchEvent, LaunchReportComplete, MissionCurrent, MissionReached, StatusText,
+)
+from sitl.mavlink.dialect import MAV
+from sitl.mavlink.services.base import Context, Out, statustext
+from sitl.mavlink.services.mission import mission_current_message
+from sitl.mavlink.services.telemetry import ENCODERS, named_float
+
+LAUNCH_BURST = (MAV.MAVLINK_MSG_ID_LOCAL_POSITION_NED, MAV.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,
+                MAV.MAVLINK_MSG_ID_ATTITUDE, MAV.MAVLINK_MSG_ID_ATTITUDE_QUATERNION,
+                MAV.MAVLINK_MSG_ID_HIGHRES_IMU)
+
+
+def launch_report_messages(ctx: Context, report: Any) -> list[Any]:
+    """The report as NAMED_VALUE_FLOATs (see the module docstring)."""
+    r = report
+    values = [("LR_VR", r.rocket_speed_mps), ("LR_QSPEED", r.quad_speed_mps),
+              ("LR_VN", r.recoil_velocity_ned_mps[0]), ("LR_VE", r.recoil_velocity_ned_mps[1]),
+              ("LR_VD", r.recoil_velocity_ned_mps[2]), ("LR_PITCH", r.max_pitch_excursion_deg),
+              ("LR_TILT", r.max_tilt_deg), ("LR_ALTLOSS", r.max_altitude_loss_m),
+              ("LR_DRIFT", r.max_drift_m),
+              ("LR_RECOV", r.recovery_time_s if r.recovery_time_s is not None else -1.0)]
+    if r.rocket_impact_ned_m is not None:
+        values += [("LR_IMPN", r.rocket_impact_ned_m[0]), ("LR_IMPE", r.rocket_impact_ned_m[1])]
+    values.append(("LR_DONE", 1.0 if r.complete else 0.0))
+    return [named_float(ctx, n, v) for n, v in values]
+
+
+class EventService:
+    """Drains the simulation's events each tick."""
+
+    def __init__(self) -> None:
+        self._chunk_id = 0
+        self.launches = 0
+
+    def tick(self, ctx: Context) -> list[Out]:
+        out: list[Out] = []
+        for ev in ctx.sim.drain_events():
+            if isinstance(ev, StatusText):
+                self._chunk_id = (self._chunk_id + 1) % 65536
+                out += [Out(m) for m in statustext(ev.severity, ev.text, self._chunk_id)]
+            elif isinstance(ev, MissionCurrent):
+                out.append(Out(mission_current_message(ctx)))
+            elif isinstance(ev, MissionReached):
+                out.append(Out(MAV.MAVLink_mission_item_reached_message(ev.seq)))
+            elif isinstance(ev, LaunchEvent):
+                self.launches += 1
+                out += [Out(ENCODERS[mid](ctx)) for mid in LAUNCH_BURST]
+                out += [Out(m) for m in launch_report_messages(ctx, ev.report)]
+            elif isinstance(ev, LaunchReportComplete):
+                out += [Out(m) for m in launch_report_messages(ctx, ev.report)]
+        return out

@@ -1,0 +1,131 @@
+"""Setpoints and sticks: SET_POSITION_TARGET_LOCAL_NED / _GLOBAL_INT, MANUAL_CONTROL.
+
+Setpoints act in GUIDED only (as in ArduCopter); there is no acknowledgement in
+the protocol, so a refused or malformed setpoint is explained once a second
+on STATUSTEXT.  ``type_mask`` bits: 0x7 ignore position, 0x38 ignore velocity,
+0x400 ignore yaw.  Frames: LOCAL_NED (1), LOCAL_OFFSET_NED (7, relative to the
+vehicle), BODY_NED (8, velocity in the heading frame), BODY_OFFSET_NED (9);
+global frames 0/5 (AMSL) and 3/6 (relative).
+
+MANUAL_CONTROL: x = pitch (+ forward), y = roll, z = throttle (0..1000), r = yaw,
+each ±1000, for STABILIZE, ALT_HOLD, LOITER and POSHOLD.  Without a new one for
+``STICK_TIMEOUT_US`` the sticks return to neutral.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from sitl.autopilot.events import Severity
+from sitl.autopilot.modes import PilotInput
+from sitl.core.geo import GeoPoint
+from sitl.mavlink.dialect import MAV
+from sitl.mavlink.services.base import REPLY, Context, Inbound, Out, statustext, targets_us
+
+IGNORE_POS, IGNORE_VEL, IGNORE_YAW = 0x7, 0x38, 0x400
+STICK_TIMEOUT_US = 1_000_000
+COMPLAINT_PERIOD_US = 1_000_000
+
+
+class GuidedService:
+    """Guided setpoints and the pilot's sticks."""
+
+    def __init__(self) -> None:
+        self._sticks_until_us: int | None = None
+        self._complained_us = -COMPLAINT_PERIOD_US
+        self.ignored = 0
+
+    def _complain(self, ctx: Context, why: str) -> list[Out]:
+        self.ignored += 1
+        if ctx.link_us - self._complained_us < COMPLAINT_PERIOD_US:
+            return []
+        self._complained_us = ctx.link_us
+        return [Out(t, REPLY) for t in statustext(Severity.WARNING, f"Setpoint ignored: {why}")]
+
+    def _apply(self, ctx: Context, mask: int, pos: tuple[float, float, float] | None,
+               vel: tuple[float, float, float], yaw: float) -> list[Out]:
+        ap = ctx.sim.autopilot
+        yaw_cmd = None if mask & IGNORE_YAW else yaw
+        if yaw_cmd is not None and not math.isfinite(yaw_cmd):
+            return self._complain(ctx, "yaw not finite")
+        if pos is not None:
+            out = ap.goto(pos, None, yaw_cmd)
+        elif not mask & IGNORE_VEL:
+            out = ap.set_velocity(vel, yaw_cmd)
+        else:
+            return self._complain(ctx, "neither position nor velocity given")
+        return [] if out.ok else self._complain(ctx, out.reason)
+
+    def on_SET_POSITION_TARGET_LOCAL_NED(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid) or ctx.sim.autopilot is None:
+            return []
+        ap = ctx.sim.autopilot
+        here = ap.position()
+        yaw = ap.yaw_target
+        frame = m.coordinate_frame
+        c, s = math.cos(yaw), math.sin(yaw)
+        pos = None
+        vel = (m.vx, m.vy, m.vz)
+        if frame in (MAV.MAV_FRAME_BODY_NED, MAV.MAV_FRAME_BODY_OFFSET_NED):
+            vel = (m.vx * c - m.vy * s, m.vx * s + m.vy * c, m.vz)
+        if not m.type_mask & IGNORE_POS:
+            if frame == MAV.MAV_FRAME_LOCAL_NED:
+                pos = (m.x, m.y, m.z)
+            elif frame == MAV.MAV_FRAME_LOCAL_OFFSET_NED:
+                pos = (here[0] + m.x, here[1] + m.y, here[2] + m.z)
+            elif frame == MAV.MAV_FRAME_BODY_OFFSET_NED:
+                pos = (here[0] + m.x * c - m.y * s, here[1] + m.x * s + m.y * c, here[2] + m.z)
+            else:
+                return self._complain(ctx, f"frame {frame} not supported")
+            if not all(math.isfinite(v) for v in pos):
+                return self._complain(ctx, "position not finite")
+        elif not all(math.isfinite(v) for v in vel):
+            return self._complain(ctx, "velocity not finite")
+        return self._apply(ctx, m.type_mask, pos, vel, m.yaw)
+
+    def on_SET_POSITION_TARGET_GLOBAL_INT(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid) or ctx.sim.autopilot is None:
+            return []
+        ap = ctx.sim.autopilot
+        pos = None
+        if not m.type_mask & IGNORE_POS:
+            lat, lon = m.lat_int / 1e7, m.lon_int / 1e7
+            if not (abs(lat) <= 90 and abs(lon) <= 180 and math.isfinite(m.alt)):
+                return self._complain(ctx, "position not valid")
+            n, e, _ = ap.local.geodetic_to_ned(GeoPoint(lat, lon, ap.local.home.alt_m))
+            if m.coordinate_frame in (MAV.MAV_FRAME_GLOBAL, MAV.MAV_FRAME_GLOBAL_INT):
+                down = -(m.alt - ap.local.home.alt_m)
+            elif m.coordinate_frame in (MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT, MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT):
+                down = ap.home_ned[2] - m.alt
+            else:
+                return self._complain(ctx, f"frame {m.coordinate_frame} not supported")
+            pos = (n, e, down)
+        vel = (m.vx, m.vy, m.vz)
+        if pos is None and not all(math.isfinite(v) for v in vel):
+            return self._complain(ctx, "velocity not finite")
+        return self._apply(ctx, m.type_mask, pos, vel, m.yaw)
+
+    def on_MANUAL_CONTROL(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if m.target not in (0, ctx.sysid) or ctx.sim.autopilot is None:
+            return []
+
+        def axis(v: Any, lo: float = -1.0) -> float:
+            x = float(v) / 1000.0
+            return min(1.0, max(lo, x)) if math.isfinite(x) else 0.0
+
+        # ArduPilot's stick convention: pitch stick forward is negative pitch input.
+        ctx.sim.autopilot.pilot = PilotInput(roll=axis(m.y), pitch=-axis(m.x), yaw=axis(m.r),
+                                             throttle=axis(m.z, 0.0) if m.z >= 0 else 0.5)
+        self._sticks_until_us = ctx.link_us + STICK_TIMEOUT_US
+        return []
+
+    def tick(self, ctx: Context) -> list[Out]:
+        if self._sticks_until_us is not None and ctx.link_us > self._sticks_until_us:
+            self._sticks_until_us = None
+            if ctx.sim.autopilot is not None:
+                ctx.sim.autopilot.pilot = PilotInput()
+        return []

@@ -1,0 +1,338 @@
+"""The mission protocol: upload, download, clear, set current, progress.
+
+One store per mission type (0 mission, 1 fence, 2 rally; fence and rally are
+stored and served, not flown).  An upload is a state machine:
+
+    MISSION_COUNT → MISSION_REQUEST_INT(0) → MISSION_ITEM_INT(0) → ... → MISSION_ACK
+
+re-requesting the expected item on a timeout (1.5 s, 5 retries) or when an item
+arrives out of order; a duplicate MISSION_COUNT from the same peer restarts it.
+The stored mission is replaced only when the last item arrived and was valid;
+any error ends the transfer with a MISSION_ACK result and leaves the old
+mission in place.  Downloads answer any requested seq in any order and time out
+quietly (MAVProxy never sends the final ACK).  Timeouts run on the link
+timeline (see :mod:`sitl.runtime.clock`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from sitl.autopilot.events import Severity
+from sitl.autopilot.mission import Frame, MissionItem, is_home_slot
+from sitl.autopilot.modes import ModeId
+from sitl.mavlink.dialect import MAV
+from sitl.mavlink.services.base import ALL, REPLY, Context, Inbound, Out, statustext, targets_us
+
+TIMEOUT_US = 1_500_000
+RETRIES = 5
+DOWNLOAD_IDLE_US = 3_000_000
+MAX_ITEMS = 1000
+GLOBAL_FRAMES = {int(f) for f in (Frame.GLOBAL, Frame.GLOBAL_RELATIVE_ALT, Frame.GLOBAL_INT,
+                                  Frame.GLOBAL_RELATIVE_ALT_INT, Frame.GLOBAL_TERRAIN_ALT,
+                                  Frame.GLOBAL_TERRAIN_ALT_INT)}
+KNOWN_FRAMES = GLOBAL_FRAMES | {int(Frame.LOCAL_NED), int(Frame.MISSION)}
+MISSION_TYPES = (MAV.MAV_MISSION_TYPE_MISSION, MAV.MAV_MISSION_TYPE_FENCE, MAV.MAV_MISSION_TYPE_RALLY)
+
+
+@dataclass
+class Upload:
+    """A GCS is sending us a mission."""
+
+    dest: tuple[Any, Any]
+    partner: tuple[int, int]
+    mission_type: int
+    count: int
+    items: list = field(default_factory=list)
+    retries: int = 0
+    deadline_us: int = 0
+
+
+@dataclass
+class Download:
+    """A GCS is reading a mission."""
+
+    dest: tuple[Any, Any]
+    partner: tuple[int, int]
+    mission_type: int
+    deadline_us: int = 0
+
+
+def item_from_message(m: Any, is_int: bool) -> MissionItem:
+    """MISSION_ITEM(_INT) → MissionItem (degrees for global frames, metres for local)."""
+    x, y = float(m.x), float(m.y)
+    if is_int:
+        if m.frame in GLOBAL_FRAMES:
+            x, y = x / 1e7, y / 1e7
+        elif m.frame == Frame.LOCAL_NED:
+            x, y = x / 1e4, y / 1e4
+    return MissionItem(m.seq, m.frame, m.command, m.param1, m.param2, m.param3, m.param4, x, y, m.z,
+                       m.current, m.autocontinue)
+
+
+def validate_item(item: MissionItem) -> int | None:
+    """The MAV_MISSION_RESULT for a bad item, or None when it is acceptable."""
+    if item.frame not in KNOWN_FRAMES:
+        return MAV.MAV_MISSION_UNSUPPORTED_FRAME
+    for i, p in enumerate((item.param1, item.param2, item.param3, item.param4)):
+        if math.isinf(p):  # NaN means "unset" and is allowed
+            return MAV.MAV_MISSION_INVALID_PARAM1 + i
+    if item.frame in GLOBAL_FRAMES:
+        if not (math.isfinite(item.x) and abs(item.x) <= 90.0):
+            return MAV.MAV_MISSION_INVALID_PARAM5_X
+        if not (math.isfinite(item.y) and abs(item.y) <= 180.0):
+            return MAV.MAV_MISSION_INVALID_PARAM6_Y
+    elif not (math.isfinite(item.x) and math.isfinite(item.y)) and item.frame == Frame.LOCAL_NED:
+        return MAV.MAV_MISSION_INVALID_PARAM5_X
+    if math.isinf(item.z) or (math.isnan(item.z) and item.frame != Frame.MISSION):
+        return MAV.MAV_MISSION_INVALID_PARAM7
+    return None
+
+
+class MissionService:
+    """Mission, fence and rally stores and their transfers."""
+
+    def __init__(self) -> None:
+        self.stores: dict[int, list[MissionItem]] = {t: [] for t in MISSION_TYPES}
+        self.upload: Upload | None = None
+        self.downloads: dict[tuple[Any, Any], Download] = {}
+        self.completed_uploads = 0
+        self.failed_uploads = 0
+
+    def items(self, ctx: Context, mission_type: int) -> list[MissionItem]:
+        if mission_type == MAV.MAV_MISSION_TYPE_MISSION and ctx.sim.autopilot is not None:
+            return ctx.sim.autopilot.mission.items
+        return self.stores.get(mission_type, [])
+
+    # --- helpers -------------------------------------------------------------------
+
+    @staticmethod
+    def _ack(to: Any, partner: tuple[int, int], result: int, mission_type: int) -> Out:
+        return Out(MAV.MAVLink_mission_ack_message(partner[0], partner[1], result, mission_type), to)
+
+    @staticmethod
+    def _request(up: Upload, seq: int) -> Out:
+        return Out(MAV.MAVLink_mission_request_int_message(up.partner[0], up.partner[1], seq,
+                                                           up.mission_type), up.dest)
+
+    def _fail(self, ctx: Context, up: Upload, result: int, why: str) -> list[Out]:
+        self.upload = None
+        self.failed_uploads += 1
+        return [self._ack(up.dest, up.partner, result, up.mission_type)] + \
+            [Out(t, up.dest) for t in statustext(Severity.WARNING, f"Mission upload failed: {why}")]
+
+    # --- upload ----------------------------------------------------------------------
+
+    def on_MISSION_COUNT(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        partner = (inb.src_system, inb.src_component)
+        mtype = getattr(m, "mission_type", 0)
+        if mtype not in MISSION_TYPES:
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_UNSUPPORTED, mtype)]
+        if self.upload is not None and self.upload.partner != partner:
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_DENIED, mtype)] + \
+                [Out(t, REPLY) for t in statustext(Severity.WARNING, "Mission upload refused: "
+                                                   "another ground station is uploading")]
+        if m.count > MAX_ITEMS:
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_NO_SPACE, mtype)] + \
+                [Out(t, REPLY) for t in statustext(Severity.WARNING, f"Mission of {m.count} items refused: "
+                                                   f"at most {MAX_ITEMS}")]
+        if m.count == 0:
+            self.upload = None
+            self._commit(ctx, mtype, [])
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_ACCEPTED, mtype)]
+        dest = (inb.link, inb.addr)
+        self.upload = Upload(dest, partner, mtype, m.count, deadline_us=ctx.link_us + TIMEOUT_US)
+        return [self._request(self.upload, 0)]
+
+    def _on_item(self, inb: Inbound, ctx: Context, is_int: bool) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        up = self.upload
+        partner = (inb.src_system, inb.src_component)
+        if up is None or up.partner != partner or getattr(m, "mission_type", 0) != up.mission_type:
+            return []  # not in a transfer with this peer: nothing to answer (stray or late item)
+        expected = len(up.items)
+        if m.seq != expected:
+            # Out of order or a duplicate: ask again for the one we need.
+            return [self._request(up, expected)]
+        item = item_from_message(m, is_int)
+        bad = validate_item(item)
+        if bad is not None:
+            return self._fail(ctx, up, bad, f"item {m.seq} rejected (MAV_MISSION_RESULT {bad})")
+        up.items.append(item)
+        up.retries = 0
+        up.deadline_us = ctx.link_us + TIMEOUT_US
+        if len(up.items) < up.count:
+            return [self._request(up, len(up.items))]
+        self.upload = None
+        self._commit(ctx, up.mission_type, up.items)
+        self.completed_uploads += 1
+        return [self._ack(up.dest, partner, MAV.MAV_MISSION_ACCEPTED, up.mission_type)]
+
+    def on_MISSION_ITEM_INT(self, inb: Inbound, ctx: Context) -> list[Out]:
+        return self._on_item(inb, ctx, True)
+
+    def on_MISSION_ITEM(self, inb: Inbound, ctx: Context) -> list[Out]:
+        return self._on_item(inb, ctx, False)
+
+    def _commit(self, ctx: Context, mtype: int, items: list[MissionItem]) -> None:
+        if mtype == MAV.MAV_MISSION_TYPE_MISSION and ctx.sim.autopilot is not None:
+            ctx.sim.autopilot.load_mission(list(items))
+        else:
+            self.stores[mtype] = list(items)
+
+    # --- download --------------------------------------------------------------------
+
+    def on_MISSION_REQUEST_LIST(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        mtype = getattr(m, "mission_type", 0)
+        partner = (inb.src_system, inb.src_component)
+        if mtype not in MISSION_TYPES:
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_UNSUPPORTED, mtype)]
+        dest = (inb.link, inb.addr)
+        self.downloads[dest] = Download(dest, partner, mtype, ctx.link_us + DOWNLOAD_IDLE_US)
+        count = len(self.items(ctx, mtype))
+        return [Out(MAV.MAVLink_mission_count_message(partner[0], partner[1], count, mtype), REPLY)]
+
+    def _on_request(self, inb: Inbound, ctx: Context, as_int: bool) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        mtype = getattr(m, "mission_type", 0)
+        items = self.items(ctx, mtype) if mtype in MISSION_TYPES else []
+        partner = (inb.src_system, inb.src_component)
+        if not 0 <= m.seq < len(items):
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_INVALID_SEQUENCE, mtype)]
+        dl = self.downloads.get((inb.link, inb.addr))
+        if dl is not None:
+            dl.deadline_us = ctx.link_us + DOWNLOAD_IDLE_US
+        item = items[m.seq]
+        if m.seq == 0 and mtype == MAV.MAV_MISSION_TYPE_MISSION and is_home_slot(items) \
+                and ctx.sim.autopilot is not None:
+            ap = ctx.sim.autopilot
+            home = ap.local.ned_to_geodetic(ap.home_ned)
+            item = MissionItem(0, item.frame, item.command, x=home.lat_deg, y=home.lon_deg,
+                               z=home.alt_m if item.frame in (0, 5) else 0.0)
+        return [Out(self._item_message(item, partner, mtype, as_int, ctx), REPLY)]
+
+    @staticmethod
+    def _item_message(item: MissionItem, partner: tuple[int, int], mtype: int, as_int: bool,
+                      ctx: Context) -> Any:
+        current = 0
+        if mtype == MAV.MAV_MISSION_TYPE_MISSION and ctx.sim.autopilot is not None:
+            current = 1 if item.seq == ctx.sim.autopilot.mission.current_seq else 0
+        if as_int:
+            if item.frame in GLOBAL_FRAMES:
+                x, y = int(round(item.x * 1e7)), int(round(item.y * 1e7))
+            elif item.frame == Frame.LOCAL_NED:
+                x, y = int(round(item.x * 1e4)), int(round(item.y * 1e4))
+            else:
+                x, y = int(item.x), int(item.y)
+            return MAV.MAVLink_mission_item_int_message(
+                partner[0], partner[1], item.seq, item.frame, item.command, current, item.autocontinue,
+                item.param1, item.param2, item.param3, item.param4, x, y, item.z, mtype)
+        return MAV.MAVLink_mission_item_message(
+            partner[0], partner[1], item.seq, item.frame, item.command, current, item.autocontinue,
+            item.param1, item.param2, item.param3, item.param4, item.x, item.y, item.z, mtype)
+
+    def on_MISSION_REQUEST_INT(self, inb: Inbound, ctx: Context) -> list[Out]:
+        return self._on_request(inb, ctx, True)
+
+    def on_MISSION_REQUEST(self, inb: Inbound, ctx: Context) -> list[Out]:
+        return self._on_request(inb, ctx, False)
+
+    def on_MISSION_ACK(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        key = (inb.link, inb.addr)
+        self.downloads.pop(key, None)
+        up = self.upload
+        if up is not None and up.partner == (inb.src_system, inb.src_component):
+            # The GCS ended the upload early (cancelled, or an ACK before the end).
+            self.upload = None
+            self.failed_uploads += 1
+            return [Out(t, REPLY) for t in statustext(
+                Severity.WARNING, f"Mission upload cancelled by the ground station after "
+                                  f"{len(up.items)}/{up.count} items; old mission kept")]
+        return []
+
+    # --- clear, current, partial --------------------------------------------------------
+
+    def on_MISSION_CLEAR_ALL(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        mtype = getattr(m, "mission_type", 0)
+        partner = (inb.src_system, inb.src_component)
+        types = MISSION_TYPES if mtype == MAV.MAV_MISSION_TYPE_ALL else (mtype,)
+        if any(t not in MISSION_TYPES for t in types):
+            return [self._ack(REPLY, partner, MAV.MAV_MISSION_UNSUPPORTED, mtype)]
+        for t in types:
+            self._commit(ctx, t, [])
+        return [self._ack(REPLY, partner, MAV.MAV_MISSION_ACCEPTED, mtype)]
+
+    def on_MISSION_SET_CURRENT(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid) or ctx.sim.autopilot is None:
+            return []
+        out = ctx.sim.autopilot.set_mission_current(m.seq)
+        if not out.ok:
+            return [Out(t, REPLY) for t in statustext(Severity.WARNING, out.reason)]
+        return []  # the MissionCurrent event is broadcast as MISSION_CURRENT
+
+    def on_MISSION_WRITE_PARTIAL_LIST(self, inb: Inbound, ctx: Context) -> list[Out]:
+        m = inb.msg
+        if not targets_us(m, ctx.sysid):
+            return []
+        return [self._ack(REPLY, (inb.src_system, inb.src_component), MAV.MAV_MISSION_UNSUPPORTED,
+                          getattr(m, "mission_type", 0))]
+
+    # --- time ------------------------------------------------------------------------
+
+    def tick(self, ctx: Context) -> list[Out]:
+        out: list[Out] = []
+        up = self.upload
+        if up is not None and ctx.link_us >= up.deadline_us:
+            if up.retries >= RETRIES:
+                self.upload = None
+                self.failed_uploads += 1
+                out.append(self._ack(up.dest, up.partner, MAV.MAV_MISSION_OPERATION_CANCELLED, up.mission_type))
+                out += [Out(t, up.dest) for t in statustext(
+                    Severity.WARNING, f"Mission upload timed out after {len(up.items)}/{up.count} items; "
+                                      "old mission kept")]
+            else:
+                up.retries += 1
+                up.deadline_us = ctx.link_us + TIMEOUT_US
+                out.append(self._request(up, len(up.items)))
+        for key, dl in list(self.downloads.items()):
+            if ctx.link_us >= dl.deadline_us:
+                del self.downloads[key]
+        return out
+
+
+def mission_current_message(ctx: Context) -> Any:
+    """MISSION_CURRENT: seq, total, state (1 none, 2 not started, 3 active, 4 paused, 5 complete), mode."""
+    ap = ctx.sim.autopilot
+    if ap is None or not ap.mission.items:
+        return MAV.MAVLink_mission_current_message(0, 0, MAV.MISSION_STATE_NO_MISSION, 0)
+    mis = ap.mission
+    in_auto = ap.mode_id is ModeId.AUTO
+    if mis.finished:
+        state = MAV.MISSION_STATE_COMPLETE
+    elif not mis.started:
+        state = MAV.MISSION_STATE_NOT_STARTED
+    else:
+        state = MAV.MISSION_STATE_ACTIVE if in_auto else MAV.MISSION_STATE_PAUSED
+    return MAV.MAVLink_mission_current_message(mis.current_seq, len(mis.items), state, 1 if in_auto else 2)
+
+
+__all__ = ["MissionService", "mission_current_message", "ALL"]

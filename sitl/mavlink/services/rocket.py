@@ -1,0 +1,59 @@
+"""The rocket as its own MAVLink system, so a ground station draws it.
+
+After a launch the rocket speaks as system ``vehicle sysid + 100`` (101 for
+instance 0), component 1, ``MAV_TYPE_ROCKET`` with ``MAV_AUTOPILOT_GENERIC``:
+a HEARTBEAT at 1 Hz and GLOBAL_POSITION_INT at 10 Hz (simulated time) until it
+hits the ground, then one last position at the impact point.  A scenario
+reset (which reloads the rocket) ends it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET, ROCKET_SYSID_OFFSET
+from sitl.mavlink.services.base import Context, Out
+
+POSITION_PERIOD_US = 100_000
+HEARTBEAT_PERIOD_US = 1_000_000
+
+
+class RocketService:
+    """Speaks for the rocket while it flies."""
+
+    def __init__(self) -> None:
+        self._launch: object | None = None
+        self._next_pos_us = 0
+        self._next_hb_us = 0
+        self._done = False
+
+    def tick(self, ctx: Context) -> list[Out]:
+        rocket, launch = ctx.sim.rocket, ctx.sim.launch_monitor
+        if rocket is None or launch is None or ctx.sim.autopilot is None:
+            self._launch = None
+            return []
+        if launch is not self._launch:  # a new launch: start speaking
+            self._launch, self._done = launch, False
+            self._next_pos_us = self._next_hb_us = ctx.sim_us
+        if self._done:
+            return []
+        sysid = ctx.sysid + ROCKET_SYSID_OFFSET
+        out = []
+        if ctx.sim_us >= self._next_hb_us:
+            self._next_hb_us = ctx.sim_us + HEARTBEAT_PERIOD_US
+            status = MAV.MAV_STATE_ACTIVE if rocket.in_flight else MAV.MAV_STATE_STANDBY
+            out.append(Out(MAV.MAVLink_heartbeat_message(MAV_TYPE_ROCKET, MAV.MAV_AUTOPILOT_GENERIC,
+                                                          0, 0, status, 3), sysid=sysid))
+        if ctx.sim_us >= self._next_pos_us or not rocket.in_flight:
+            self._next_pos_us = ctx.sim_us + POSITION_PERIOD_US
+            ap = ctx.sim.autopilot
+            g = ap.local.ned_to_geodetic(rocket.pos_ned_m)
+            v = rocket.vel_ned_mps if rocket.in_flight else (0.0, 0.0, 0.0)
+            hdg = int(round(math.degrees(math.atan2(v[1], v[0])) % 360 * 100)) % 36000
+            out.append(Out(MAV.MAVLink_global_position_int_message(
+                ctx.time_boot_ms, int(round(g.lat_deg * 1e7)), int(round(g.lon_deg * 1e7)),
+                int(round(g.alt_m * 1000)), int(round((-rocket.pos_ned_m[2] + ap.home_ned[2]) * 1000)),
+                int(round(v[0] * 100)), int(round(v[1] * 100)), int(round(v[2] * 100)), hdg), sysid=sysid))
+        if not rocket.in_flight:
+            self._done = True
+        return out

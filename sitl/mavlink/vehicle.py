@@ -1,0 +1,192 @@
+"""The MAVLink vehicle: links in, services, simulation, streams out.
+
+:class:`MavlinkVehicle` is an *endpoint* for :class:`sitl.runtime.runner.Runner`
+(``poll``, ``flush``, ``wait``): ``poll`` reads every link and dispatches each
+message to the services that handle its type (a method ``on_<TYPE>``),
+sending their replies at once; ``flush`` lets the services do their periodic
+work (heartbeat, parameter streaming, mission retries, events, the rocket,
+telemetry) and sends that.  Nothing here raises on a peer's input.
+
+Addressing: messages from our own system ids are ignored; targeted messages
+are for us when ``target_system`` is 0 or ours and ``target_component`` 0 or 1.
+SETUP_SIGNING (re)keys every link, except that it is refused unsigned once
+signing is on; an all-zero key with timestamp 0 turns signing off.
+"""
+
+from __future__ import annotations
+
+import logging
+import select
+from typing import Any, Callable
+
+from sitl.autopilot.events import Severity
+from sitl.mavlink.dialect import MAV, ROCKET_SYSID_OFFSET
+from sitl.mavlink.link import Link
+from sitl.mavlink.services.base import ALL, REPLY, Context, Inbound, Out, statustext
+from sitl.mavlink.services.command import CommandService
+from sitl.mavlink.services.events import EventService
+from sitl.mavlink.services.guided import GuidedService
+from sitl.mavlink.services.heartbeat import HeartbeatService
+from sitl.mavlink.services.misc import MiscService
+from sitl.mavlink.services.mission import MissionService
+from sitl.mavlink.services.param import ParamService
+from sitl.mavlink.services.rocket import RocketService
+from sitl.mavlink.services.telemetry import TelemetryService
+
+log = logging.getLogger(__name__)
+
+
+class MavlinkVehicle:
+    """Routes MAVLink between links and services for one simulated vehicle.
+
+    Parameters
+    ----------
+    sim:
+        The :class:`~sitl.runtime.simulation.Simulation` to serve.
+    links:
+        Open :class:`~sitl.mavlink.link.Link` objects (one per output).
+    sysid:
+        Our system id (component 1).
+    link_clock:
+        ``link_clock(sim_us)`` → µs on the link timeline (protocol timeouts).
+    unix_time_s:
+        Wall-clock seconds since the epoch, read once at start (SYSTEM_TIME and
+        signing time stamps follow simulated time from there).
+    """
+
+    def __init__(self, sim: Any, links: list[Link], sysid: int, link_clock: Callable[[int], int],
+                 unix_time_s: Callable[[], float]) -> None:
+        self.sim = sim
+        self.links = links
+        self.sysid = sysid
+        self.link_clock = link_clock
+        self._unix_time_s = unix_time_s
+        self._unix0_us = int(unix_time_s() * 1e6) - sim.t_us
+        self.telemetry = TelemetryService()
+        self.heartbeat = HeartbeatService()
+        self.commands = CommandService(self.telemetry)
+        self.params = ParamService()
+        self.missions = MissionService()
+        self.events = EventService()
+        self.rocket = RocketService()
+        self.misc = MiscService()
+        self.guided = GuidedService()
+        self._services = [self.heartbeat, self.commands, self.params, self.missions, self.telemetry,
+                          self.events, self.rocket, self.misc, self.guided]
+        self._handlers: dict[str, list[Callable[[Inbound, Context], list[Out]]]] = {}
+        for svc in self._services:
+            for name in dir(svc):
+                if name.startswith("on_"):
+                    self._handlers.setdefault(name[3:], []).append(getattr(svc, name))
+        self.ignored = 0
+        self.handler_errors = 0
+
+    # --- time ------------------------------------------------------------------------
+
+    def context(self) -> Context:
+        t = self.sim.t_us
+        return Context(self.sim, self.sysid, t, self.link_clock(t), self._unix0_us + t)
+
+    def unix_us(self) -> int:
+        """Wall time at start plus simulated time since (the .tlog and SYSTEM_TIME clock)."""
+        return self._unix0_us + self.sim.t_us
+
+    # --- endpoint ----------------------------------------------------------------------
+
+    def poll(self) -> int:
+        """Read and handle everything waiting on every link; returns the number of messages."""
+        n = 0
+        ctx = self.context()
+        for link in self.links:
+            for msg, addr in link.receive(ctx.link_us):
+                n += 1
+                self._dispatch(msg, link, addr, ctx)
+        return n
+
+    def _dispatch(self, msg: Any, link: Link, addr: Any, ctx: Context) -> None:
+        src = msg.get_srcSystem()
+        if src in (self.sysid, self.sysid + ROCKET_SYSID_OFFSET):
+            self.ignored += 1
+            return
+        inb = Inbound(msg, link, addr, src, msg.get_srcComponent())
+        mtype = msg.get_type()
+        if mtype == "SETUP_SIGNING":
+            self._send(self._setup_signing(inb), inb, ctx)
+            return
+        for handler in self._handlers.get(mtype, ()):
+            try:
+                outs = handler(inb, ctx)
+            except Exception:  # noqa: BLE001 - one bad packet must not stop the vehicle
+                # A handler bug, not the peer's fault: log it loudly, answer nothing.
+                self.handler_errors += 1
+                log.exception("handler %s failed on %s", getattr(handler, "__qualname__", handler), mtype)
+                continue
+            self._send(outs, inb, ctx)
+        if mtype not in self._handlers:
+            self.ignored += 1
+        # A command may have changed the state (launch, reset, mode): report it now.
+        self._send(self.events.tick(ctx), None, ctx)
+
+    def _setup_signing(self, inb: Inbound) -> list[Out]:
+        m = inb.msg
+        if m.target_system not in (0, self.sysid):
+            return []
+        key = bytes(m.secret_key)
+        if not any(key) and m.initial_timestamp == 0:
+            for link in self.links:
+                link.disable_signing()
+            text = "Signing disabled"
+        else:
+            for link in self.links:
+                link.enable_signing(key, self._unix_time_s())
+            text = "Signing enabled"
+        return [Out(t, ALL) for t in statustext(Severity.NOTICE, text)]
+
+    def flush(self) -> None:
+        """Periodic work of every service, and the telemetry streams."""
+        ctx = self.context()
+        for svc in (self.heartbeat, self.params, self.missions, self.guided, self.events, self.rocket):
+            self._send(svc.tick(ctx), None, ctx)
+        for link, msgs in self.telemetry.tick(ctx, self.links):
+            for m in msgs:
+                link.send(m, None, ctx.link_us)
+
+    def wait(self, timeout_s: float) -> None:
+        """Sleep until a datagram arrives on any link or ``timeout_s`` passes."""
+        socks = [link.transport for link in self.links if getattr(link.transport, "sock", None) is not None]
+        if not socks:
+            return
+        try:
+            select.select(socks, [], [], max(0.0, timeout_s))
+        except InterruptedError:
+            pass
+
+    def close(self) -> None:
+        for link in self.links:
+            link.close()
+
+    # --- sending -------------------------------------------------------------------------
+
+    def _send(self, outs: list[Out], inb: Inbound | None, ctx: Context) -> None:
+        for o in outs:
+            if o.to == ALL:
+                for link in self.links:
+                    link.send(o.msg, None, ctx.link_us, o.sysid)
+            elif o.to == REPLY:
+                if inb is not None:
+                    inb.link.send(o.msg, inb.addr, ctx.link_us, o.sysid)
+            else:
+                link, addr = o.to
+                link.send(o.msg, addr, ctx.link_us, o.sysid)
+
+    def broadcast(self, msg: Any) -> None:
+        """Send one message on every link (for the runner's own announcements)."""
+        self._send([Out(msg)], None, self.context())
+
+
+def make_statustext(text: str, severity: int = Severity.INFO) -> list[Any]:
+    """STATUSTEXT message(s) for the runner and the CLI."""
+    return statustext(severity, text)
+
+
+__all__ = ["MavlinkVehicle", "make_statustext", "MAV"]
