@@ -92,7 +92,7 @@ class LaunchSequencer:
             allowed = ", ".join(m.name for m in sorted(LAUNCH_MODES))
             return Refusal("mode", f"launch not allowed in {mode.name} (allowed: {allowed})", True)
         if altitude_m < min_alt_m:
-            return Refusal("below_min_alt", f"altitude {altitude_m:.1f} m is below LNCH_MIN_ALT "
+            return Refusal("below_min_alt", f"altitude {altitude_m:.2f} m is below LNCH_MIN_ALT "
                                             f"{min_alt_m:g} m", True)
         return None
 

@@ -23,9 +23,38 @@ MAV_CMD_LAUNCH = MAV.MAV_CMD_USER_1  # 31010
 MAV_CMD_RESET = MAV.MAV_CMD_USER_2   # 31011
 
 
-def new_codec(sysid: int, compid: int = COMPONENT_AUTOPILOT) -> "MAV.MAVLink":
+class Codec(MAV.MAVLink):
+    """pymavlink's MAVLink object with signature checking in the safe order.
+
+    pymavlink records a stream's time stamp *before* it checks the signature, so
+    one forged packet with a high time stamp would lock the real sender out as a
+    "replay".  Here the signature is checked first; only a genuine packet moves
+    the stream's time stamp.
+    """
+
+    def check_signature(self, msgbuf: bytearray, srcSystem: int, srcComponent: int) -> bool:
+        import hashlib
+        h = hashlib.new("sha256")
+        h.update(self.signing.secret_key)
+        h.update(msgbuf[:-6])
+        if h.digest()[:6] != msgbuf[-6:]:
+            return False
+        tlow, thigh = self.mav_sign_unpacker.unpack(msgbuf[-12:-6])
+        timestamp = tlow + (thigh << 32)
+        key = (msgbuf[-13], srcSystem, srcComponent)
+        last = self.signing.stream_timestamps.get(key)
+        if last is not None and timestamp <= last:
+            return False  # a replay, or out of order
+        if last is None and timestamp + 6000 * 1000 < self.signing.timestamp:
+            return False  # a new stream more than a minute in the past
+        self.signing.stream_timestamps[key] = timestamp
+        self.signing.timestamp = max(self.signing.timestamp, timestamp)
+        return True
+
+
+def new_codec(sysid: int, compid: int = COMPONENT_AUTOPILOT) -> Codec:
     """A MAVLink encoder/decoder with its own sequence numbers and signing state."""
-    codec = MAV.MAVLink(None, srcSystem=sysid, srcComponent=compid, use_native=False)
+    codec = Codec(None, srcSystem=sysid, srcComponent=compid, use_native=False)
     codec.robust_parsing = True
     return codec
 

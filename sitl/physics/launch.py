@@ -84,15 +84,23 @@ def resolve_settings(launcher: LauncherParams, model: str | None = None,
     return s
 
 
-def check_launch(rocket_speed_mps: float, settings: LaunchSettings, state: VehicleState,
-                 rocket_loaded: bool, armed: bool, params: VehicleParams) -> Refusal | None:
-    """The physical interlocks; None when the launch can go ahead."""
+def check_launch_request(rocket_speed_mps: float, rocket_loaded: bool) -> Refusal | None:
+    """What is wrong with the request itself, whatever the vehicle's state (None: nothing)."""
     if not math.isfinite(rocket_speed_mps):
         return Refusal("not_finite", f"launch velocity must be a finite number, got {rocket_speed_mps}", False)
     if rocket_speed_mps <= 0.0:
         return Refusal("not_positive", f"launch velocity must be positive, got {rocket_speed_mps:g} m/s", False)
     if not rocket_loaded:
         return Refusal("no_rocket", "no rocket loaded (reset the scenario to reload)", False)
+    return None
+
+
+def check_launch(rocket_speed_mps: float, settings: LaunchSettings, state: VehicleState,
+                 rocket_loaded: bool, armed: bool, params: VehicleParams) -> Refusal | None:
+    """The physical interlocks; None when the launch can go ahead."""
+    refusal = check_launch_request(rocket_speed_mps, rocket_loaded)
+    if refusal is not None:
+        return refusal
     if not armed:
         return Refusal("disarmed", "vehicle is disarmed", True)
     if state.landed:

@@ -26,7 +26,7 @@ from sitl.core.geo import GeoPoint
 from sitl.physics.battery import BatteryState, battery_update, rotor_shaft_power_w
 from sitl.physics.energy import Energy, mechanical_energy
 from sitl.physics.launch import (
-    LaunchSettings, RecoilForce, Refusal, check_launch, resolve_settings, separate,
+    LaunchSettings, RecoilForce, Refusal, check_launch, check_launch_request, resolve_settings, separate,
 )
 from sitl.physics.model import QuadModel, StepStatus, VehicleState, step
 from sitl.physics.params import VehicleParams
@@ -217,6 +217,9 @@ class Simulation:
         """
         settings = self.launch_settings(model, recoil_fraction, pulse_duration_s, thesis_window_s)
         refusal = settings if isinstance(settings, Refusal) else None
+        # Bad input first (permanent), then the vehicle's state (temporary), then physics.
+        if refusal is None:
+            refusal = check_launch_request(rocket_speed_mps, self.rocket_loaded)
         if refusal is None and self.autopilot is not None:
             refusal = self.autopilot.launch_interlocks()
         if refusal is None:

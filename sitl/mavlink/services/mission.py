@@ -261,8 +261,7 @@ class MissionService:
             self.upload = None
             self.failed_uploads += 1
             return [Out(t, REPLY) for t in statustext(
-                Severity.WARNING, f"Mission upload cancelled by the ground station after "
-                                  f"{len(up.items)}/{up.count} items; old mission kept")]
+                Severity.WARNING, "Mission upload cancelled; old mission kept")]
         return []
 
     # --- clear, current, partial --------------------------------------------------------
@@ -307,8 +306,7 @@ class MissionService:
                 self.failed_uploads += 1
                 out.append(self._ack(up.dest, up.partner, MAV.MAV_MISSION_OPERATION_CANCELLED, up.mission_type))
                 out += [Out(t, up.dest) for t in statustext(
-                    Severity.WARNING, f"Mission upload timed out after {len(up.items)}/{up.count} items; "
-                                      "old mission kept")]
+                    Severity.WARNING, "Mission upload timed out; old mission kept")]
             else:
                 up.retries += 1
                 up.deadline_us = ctx.link_us + TIMEOUT_US

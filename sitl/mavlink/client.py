@@ -1,0 +1,232 @@
+"""A small ground-station client over pymavlink, for the tools and the tests.
+
+It talks to the simulator the way any pymavlink script would: a ``udpin``
+socket, commands with COMMAND_ACK, the mission protocol, parameters.  It can
+also start a simulator on a free loopback port (``spawn_simulator``) and stop
+it afterwards.  Everything that waits has a timeout; nothing waits forever.
+"""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from typing import Any, Callable, Iterable
+
+os.environ.setdefault("MAVLINK20", "1")  # before pymavlink.mavutil is imported
+
+from pymavlink import mavutil  # noqa: E402
+
+from sitl.mavlink.dialect import MAV  # noqa: E402
+
+#: Our client identity: not 255/190 (MAVSDK ignores that pair) and not 245.
+CLIENT_SYSID = 250
+CLIENT_COMPID = 190
+
+
+class ClientError(RuntimeError):
+    """The simulator did not answer, or answered no."""
+
+
+def free_udp_port() -> int:
+    """A UDP port on 127.0.0.1 that nobody is using right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@dataclass
+class Spawned:
+    """A simulator process started by :func:`spawn_simulator`."""
+
+    process: subprocess.Popen
+    port: int
+    url: str
+
+    def stop(self, timeout_s: float = 5.0) -> int:
+        """Ask it to stop (SIGTERM), wait, kill if needed; returns the exit status."""
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout_s)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait(timeout_s)
+        return self.process.returncode
+
+
+def spawn_simulator(extra_args: Iterable[str] = (), port: int | None = None,
+                    speedup: str = "max", quiet: bool = True) -> Spawned:
+    """Start ``python -m sitl`` sending to a free loopback port we listen on."""
+    port = port or free_udp_port()
+    args = [sys.executable, "-m", "sitl", "--out", f"udp:127.0.0.1:{port}", "--speedup", speedup, *extra_args]
+    out = subprocess.DEVNULL if quiet else None
+    proc = subprocess.Popen(args, stdout=out, stderr=subprocess.PIPE if quiet else None)
+    return Spawned(proc, port, f"udpin:127.0.0.1:{port}")
+
+
+class VehicleClient:
+    """A pymavlink connection to one simulated vehicle."""
+
+    def __init__(self, url: str, source_system: int = CLIENT_SYSID, source_component: int = CLIENT_COMPID,
+                 target_system: int = 1) -> None:
+        self.url = url
+        self.conn = mavutil.mavlink_connection(url, source_system=source_system,
+                                               source_component=source_component, dialect="ardupilotmega")
+        self.target_system = target_system
+        self.target_component = 1
+        self.received = 0
+
+    def close(self) -> None:
+        self.conn.close()
+
+    # --- receiving -------------------------------------------------------------------
+
+    def recv(self, types: str | list[str] | None = None, timeout_s: float = 1.0,
+             condition: Callable[[Any], bool] | None = None, sysid: int | None = None) -> Any | None:
+        """The next message of ``types`` (from ``sysid``, default our target) matching ``condition``."""
+        end = time.monotonic() + timeout_s
+        want = [types] if isinstance(types, str) else types
+        sid = self.target_system if sysid is None else sysid
+        while True:
+            left = end - time.monotonic()
+            if left <= 0:
+                return None
+            m = self.conn.recv_match(type=want, blocking=True, timeout=min(left, 0.2))
+            if m is None:
+                continue
+            self.received += 1
+            if m.get_type() == "BAD_DATA":
+                continue
+            if sid != 0 and m.get_srcSystem() != sid:
+                continue
+            if condition is None or condition(m):
+                return m
+
+    def wait_heartbeat(self, timeout_s: float = 15.0) -> Any:
+        hb = self.recv("HEARTBEAT", timeout_s)
+        if hb is None:
+            raise ClientError(f"no heartbeat from system {self.target_system} on {self.url} "
+                              f"within {timeout_s:g} s")
+        # Let the simulator learn our address right away (it answers whoever writes to it).
+        self.send_heartbeat()
+        return hb
+
+    def send_heartbeat(self) -> None:
+        self.conn.mav.heartbeat_send(MAV.MAV_TYPE_GCS, MAV.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+
+    # --- commands ----------------------------------------------------------------------
+
+    def command(self, command: int, *params: float, timeout_s: float = 2.0, retries: int = 2,
+                use_int: bool = False, frame: int = 0) -> int:
+        """Send a command and return its MAV_RESULT (ClientError if never acknowledged)."""
+        p = list(params) + [0.0] * (7 - len(params))
+        for _ in range(retries + 1):
+            if use_int:
+                self.conn.mav.command_int_send(self.target_system, self.target_component, frame, command,
+                                               0, 0, p[0], p[1], p[2], p[3], int(p[4]), int(p[5]), p[6])
+            else:
+                self.conn.mav.command_long_send(self.target_system, self.target_component, command, 0, *p)
+            ack = self.recv("COMMAND_ACK", timeout_s, lambda m: m.command == command)
+            if ack is not None:
+                return ack.result
+        raise ClientError(f"command {command} not acknowledged")
+
+    def set_mode(self, mode: str | int) -> int:
+        """DO_SET_MODE by ArduCopter name or number; returns the MAV_RESULT."""
+        if isinstance(mode, int):
+            number = mode
+        else:
+            names = {name: num for num, name in mavutil.mode_mapping_acm.items()}
+            if mode.upper() not in names:
+                raise ClientError(f"unknown mode {mode!r}")
+            number = names[mode.upper()]
+        return self.command(MAV.MAV_CMD_DO_SET_MODE, MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, number)
+
+    def arm(self, force: bool = False) -> int:
+        return self.command(MAV.MAV_CMD_COMPONENT_ARM_DISARM, 1, 2989 if force else 0)
+
+    def disarm(self, force: bool = False) -> int:
+        return self.command(MAV.MAV_CMD_COMPONENT_ARM_DISARM, 0, 21196 if force else 0)
+
+    def launch(self, velocity_mps: float, model: int = 0, recoil_fraction: float = 0.0,
+               pulse_s: float = 0.0, window_s: float = 0.0) -> int:
+        """MAV_CMD_USER_1 (see sitl.mavlink.services.command for the parameters)."""
+        return self.command(MAV.MAV_CMD_USER_1, velocity_mps, model, recoil_fraction, pulse_s, window_s)
+
+    def reset(self, scenario: int = 0) -> int:
+        """MAV_CMD_USER_2: 0 the current scenario, 1 ground, 2 hover50."""
+        return self.command(MAV.MAV_CMD_USER_2, scenario)
+
+    # --- missions ----------------------------------------------------------------------
+
+    def upload_mission(self, items: list[Any], timeout_s: float = 10.0, mission_type: int = 0) -> int:
+        """Upload MISSION_ITEM_INT messages (targets set here); returns the MISSION_ACK type."""
+        mav = self.conn.mav
+        mav.mission_count_send(self.target_system, self.target_component, len(items), mission_type)
+        end = time.monotonic() + timeout_s
+        while time.monotonic() < end:
+            m = self.recv(["MISSION_REQUEST_INT", "MISSION_REQUEST", "MISSION_ACK"], end - time.monotonic())
+            if m is None:
+                break
+            if m.get_type() == "MISSION_ACK":
+                return m.type
+            it = items[m.seq]
+            it.target_system, it.target_component = self.target_system, self.target_component
+            mav.send(it)
+        raise ClientError("mission upload did not finish")
+
+    def download_mission(self, timeout_s: float = 10.0, mission_type: int = 0) -> list[Any]:
+        mav = self.conn.mav
+        mav.mission_request_list_send(self.target_system, self.target_component, mission_type)
+        count = self.recv("MISSION_COUNT", 2.0)
+        if count is None:
+            raise ClientError("no MISSION_COUNT")
+        items = []
+        for seq in range(count.count):
+            for _ in range(3):
+                mav.mission_request_int_send(self.target_system, self.target_component, seq, mission_type)
+                it = self.recv("MISSION_ITEM_INT", timeout_s / max(count.count, 1), lambda m: m.seq == seq)
+                if it is not None:
+                    items.append(it)
+                    break
+            else:
+                raise ClientError(f"mission item {seq} never arrived")
+        mav.mission_ack_send(self.target_system, self.target_component, MAV.MAV_MISSION_ACCEPTED, mission_type)
+        return items
+
+    # --- parameters -----------------------------------------------------------------------
+
+    def param_set(self, name: str, value: float, timeout_s: float = 2.0) -> float:
+        self.conn.mav.param_set_send(self.target_system, self.target_component, name.encode(), value,
+                                     MAV.MAV_PARAM_TYPE_REAL32)
+        m = self.recv("PARAM_VALUE", timeout_s, lambda m: m.param_id == name)
+        if m is None:
+            raise ClientError(f"no PARAM_VALUE for {name}")
+        return m.param_value
+
+    def param_get(self, name: str, timeout_s: float = 2.0) -> float:
+        self.conn.mav.param_request_read_send(self.target_system, self.target_component, name.encode(), -1)
+        m = self.recv("PARAM_VALUE", timeout_s, lambda m: m.param_id == name)
+        if m is None:
+            raise ClientError(f"no PARAM_VALUE for {name}")
+        return m.param_value
+
+
+def mission_item(seq: int, frame: int, command: int, params: tuple = (0, 0, 0, 0),
+                 lat_deg: float = 0.0, lon_deg: float = 0.0, alt_m: float = 0.0, current: int = 0,
+                 autocontinue: int = 1) -> Any:
+    """A MISSION_ITEM_INT (global frames: degrees → ×1e7; local: metres → ×1e4)."""
+    scale = 1e7 if frame in (0, 3, 5, 6, 10, 11) else 1e4 if frame == 1 else 1.0
+    return MAV.MAVLink_mission_item_int_message(0, 0, seq, frame, command, current, autocontinue, *params,
+                                                int(round(lat_deg * scale)), int(round(lon_deg * scale)),
+                                                alt_m, 0)
+
+
+def mission_items_to_messages(items: Iterable[Any]) -> list[Any]:
+    """:class:`sitl.autopilot.mission.MissionItem` records → MISSION_ITEM_INT messages."""
+    return [mission_item(i.seq, i.frame, i.command, (i.param1, i.param2, i.param3, i.param4), i.x, i.y, i.z,
+                         i.current, i.autocontinue) for i in items]
