@@ -7,6 +7,10 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
   commands: µs per step and real-time factor (best of several runs);
 * ``loop``: physics 1 kHz + autopilot 400 Hz, socket-free, hovering at 50 m in
   GUIDED (``loop_rtf``);
+* ``sitl``: the full simulator as fast as possible (physics, autopilot, MAVLink
+  services, default telemetry sent over UDP to a loopback sink): ``sitl_rtf``;
+* ``ack``: a simulator process at real time, a pymavlink client on loopback,
+  COMMAND_LONG → COMMAND_ACK round trips: ``command_ack_p50_ms``, ``_p99_ms``;
 * ``rotorpy``: RotorPy's ``Multirotor`` + ``SE3Control`` hovering at 1 kHz for
   the same simulated time, when ``import rotorpy`` works (``pip install rotorpy``).
 
@@ -18,6 +22,8 @@ from __future__ import annotations
 import argparse
 import json
 import platform
+import socket
+import statistics
 import sys
 import time
 
@@ -55,6 +61,57 @@ def bench_loop(sim_s: float, repeats: int) -> dict[str, float]:
     return {"loop_rtf": round(sim_s / best, 2), "loop_us_per_step": round(best / (sim_s * 1000) * 1e6, 3)}
 
 
+def bench_sitl(sim_s: float, repeats: int) -> dict[str, float]:
+    """The whole simulator in-process, as fast as possible, telemetry to a UDP sink."""
+    from sitl.mavlink.link import Link
+    from sitl.mavlink.transport import UdpTransport
+    from sitl.mavlink.vehicle import MavlinkVehicle
+    from sitl.runtime.clock import AsFastAsPossibleClock, unix_time_s
+    from sitl.runtime.runner import Runner
+
+    vehicle = load_vehicle("default").vehicle
+    best = 0.0
+    for _ in range(repeats):
+        with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sink:
+            sink.bind(("127.0.0.1", 0))
+            sim = Simulation(vehicle, scenario="hover50")
+            transport = UdpTransport(sink.getsockname())
+            transport.open()
+            clock = AsFastAsPossibleClock()
+            endpoint = MavlinkVehicle(sim, [Link(transport, 1)], 1, clock.link_us, unix_time_s)
+            stats = Runner(sim, clock, [endpoint]).run(sim_s)
+            endpoint.close()
+            best = max(best, stats.real_time_factor)
+    return {"sitl_rtf": round(best, 2)}
+
+
+def bench_command_ack(n: int) -> dict[str, float]:
+    """COMMAND_LONG → COMMAND_ACK round trips against a real-time simulator process."""
+    from sitl.mavlink.client import VehicleClient, spawn_simulator
+    from sitl.mavlink.dialect import MAV
+
+    sp = spawn_simulator(speedup="1")
+    client = VehicleClient(sp.url)
+    try:
+        client.wait_heartbeat(20.0)
+        times = []
+        for i in range(n):
+            # Alternate two requests so none is a retransmission of the one before.
+            msg_id = (MAV.MAVLINK_MSG_ID_SYSTEM_TIME, MAV.MAVLINK_MSG_ID_SYS_STATUS)[i % 2]
+            t0 = time.perf_counter()
+            client.conn.mav.command_long_send(1, 1, MAV.MAV_CMD_GET_MESSAGE_INTERVAL, 0, msg_id, 0, 0, 0, 0, 0, 0)
+            ack = client.recv("COMMAND_ACK", 1.0, lambda m: m.command == MAV.MAV_CMD_GET_MESSAGE_INTERVAL)
+            if ack is not None:
+                times.append((time.perf_counter() - t0) * 1e3)
+    finally:
+        client.close()
+        sp.stop()
+    times.sort()
+    return {"command_ack_p50_ms": round(statistics.median(times), 3),
+            "command_ack_p99_ms": round(times[min(len(times) - 1, int(0.99 * len(times)))], 3),
+            "command_ack_lost": n - len(times)}
+
+
 def bench_rotorpy(sim_s: float) -> dict[str, float] | None:
     """RotorPy 3.0 Multirotor + SE3Control hovering at 1 kHz, or None if absent."""
     try:
@@ -87,6 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--rotorpy-seconds", type=float, default=2.0,
                     help="simulated seconds for RotorPy (default 2)")
     ap.add_argument("--no-rotorpy", action="store_true", help="skip the RotorPy comparison")
+    ap.add_argument("--acks", type=int, default=300, help="command round trips to time (default 300)")
     args = ap.parse_args(argv)
     if args.sim_seconds <= 0 or args.repeats < 1 or args.rotorpy_seconds <= 0:
         ap.error("durations must be positive and --repeats at least 1")
@@ -99,6 +157,14 @@ def main(argv: list[str] | None = None) -> int:
           flush=True)
     out.update(bench_loop(args.sim_seconds, args.repeats))
     print(f"  {out['loop_us_per_step']} µs/step, {out['loop_rtf']}x real time")
+    print(f"full simulator as fast as possible, telemetry to a UDP sink, {args.sim_seconds:g} s, "
+          f"best of {args.repeats} ...", flush=True)
+    out.update(bench_sitl(args.sim_seconds, args.repeats))
+    print(f"  {out['sitl_rtf']}x real time")
+    print(f"COMMAND_LONG -> COMMAND_ACK at real time over loopback, {args.acks} commands ...", flush=True)
+    out.update(bench_command_ack(args.acks))
+    print(f"  p50 {out['command_ack_p50_ms']} ms, p99 {out['command_ack_p99_ms']} ms, "
+          f"lost {out['command_ack_lost']}")
     if not args.no_rotorpy:
         print(f"RotorPy Multirotor + SE3Control, 1 kHz, {args.rotorpy_seconds:g} s simulated ...", flush=True)
         rp = bench_rotorpy(args.rotorpy_seconds)

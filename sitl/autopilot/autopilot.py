@@ -50,6 +50,8 @@ ALL_PARAMS: tuple[ParamDef, ...] = (
     + launch.PARAMS + PARAMS
 )
 
+#: The battery monitor runs at this period (its time constants are minutes, not milliseconds).
+BATTERY_CHECK_US = 100_000
 #: Height (m) above which the vehicle counts as flying, and the land detector's limits.
 LIFTOFF_ALT_M = 0.2
 LAND_DETECT_ALT_M = 0.3
@@ -104,6 +106,8 @@ class Autopilot:
         if param_overrides:
             self.params.apply(param_overrides, "vehicle params")
         self.attitude = AttitudeController(self.params)
+        self._spin_min = self.params.get("MOT_SPIN_MIN")
+        self.params.on_change(self._on_param)
         self.position_ctl = PositionController(self.params)
         self.mission = MissionExecutor()
         self.lander = Lander()
@@ -118,6 +122,10 @@ class Autopilot:
         self.now_us = 0
         self.reset(VehicleState(landed=True), armed=False, mode=ModeId.STABILIZE,
                    rocket_loaded=rocket_loaded)
+
+    def _on_param(self, name: str, value: float) -> None:
+        if name == "MOT_SPIN_MIN":
+            self._spin_min = value
 
     # --- state ---------------------------------------------------------------------
 
@@ -141,6 +149,7 @@ class Autopilot:
         self._last_collective = 0.0
         self._saturated = False
         self._launch_requested_us: int | None = None
+        self._next_battery_check_us = 0
         self.launch.reset()
         self.attitude.reset()
         self.position_ctl.reset()
@@ -457,8 +466,11 @@ class Autopilot:
         self.state = state
         self.battery = battery
         self._update_landed()
-        self._check_battery()
-        if self.launch.update(t_us, state.pos_ned_m, state.vel_ned_mps, state.q_wxyz, self.landed):
+        if t_us >= self._next_battery_check_us:
+            self._next_battery_check_us = t_us + BATTERY_CHECK_US
+            self._check_battery()
+        if self.launch.active and self.launch.update(t_us, state.pos_ned_m, state.vel_ned_mps, state.q_wxyz,
+                                                      self.landed):
             self.status(f"Launch: recovered in {self.launch.recovery_time_s:.2f} s", Severity.INFO)
         if self.open_loop:
             self.attitude.reset()
@@ -555,7 +567,7 @@ class Autopilot:
             collective = collective_thrust(f, s.q_wxyz, m.mass_kg)
         rates = self.attitude.rate_target(s.q_wxyz, q_des, t.yaw_rate_radps)
         torque = self.attitude.torque(rates, s.omega_frd_radps, m, dt_s, frozen)
-        throttles, self._saturated = mix(collective, torque, m, self.params.get("MOT_SPIN_MIN"))
+        throttles, self._saturated = mix(collective, torque, m, self._spin_min)
         self._last_collective = collective
         return throttles
 

@@ -105,6 +105,11 @@ class LaunchSequencer:
         self._inside_since_us = None
         self.recovery_time_s = None
 
+    @property
+    def active(self) -> bool:
+        """True between a launch and the end of its recovery."""
+        return self.phase in (LaunchPhase.OPEN_LOOP, LaunchPhase.RECOVERING)
+
     def update(self, t_us: int, pos: Vec3, vel: Vec3, q: Quat, landed: bool) -> bool:
         """Advance the phases; True on the tick the vehicle is declared recovered."""
         if self.phase is LaunchPhase.OPEN_LOOP and t_us >= self.open_loop_end_us:

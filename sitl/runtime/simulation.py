@@ -35,6 +35,7 @@ from sitl.physics.rocket import RocketState, rocket_step
 from sitl.runtime.launch_report import LaunchMonitor, LaunchReport
 from sitl.runtime.scenarios import Scenario, make_scenario
 
+BATTERY_PERIOD_US = 10_000
 #: Pociūnai airfield near Kaunas (where the study was written): an open field.
 DEFAULT_HOME = GeoPoint(54.648056, 24.061944, 46.0)
 
@@ -135,6 +136,8 @@ class Simulation:
         self._hold_throttle: tuple[float, ...] | None = None
         self._hold_end_us = 0
         self._next_control_us = self.t_us
+        self._last_battery_us = self.t_us
+        self._next_battery_us = self.t_us
         self._armed_open_loop = sc.armed
         if self.autopilot is not None:
             self.autopilot.reset(self.state, armed=sc.armed, mode=sc.mode, rocket_loaded=sc.rocket_loaded)
@@ -266,10 +269,13 @@ class Simulation:
             out = self.launch(req.rocket_speed_mps, **req.overrides)
             if not out.accepted:
                 ap.status(f"Mission: launch item {req.seq} refused, continuing", Severity.WARNING)
-        # Battery at the control rate: its time constants are minutes.
-        dt_s = self.control_period_us * 1e-6
-        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
-        self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s)
+        # The battery at 100 Hz is plenty: its time constants are minutes.
+        if self.t_us >= self._next_battery_us:
+            dt_s = (self.t_us - self._last_battery_us) * 1e-6
+            power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
+            self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s)
+            self._last_battery_us = self.t_us
+            self._next_battery_us = self.t_us + BATTERY_PERIOD_US
 
     def step(self, n: int = 1) -> bool:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged."""
