@@ -1,0 +1,68 @@
+#!/usr/bin/env python3
+"""Record telemetry from a live simulator: a .tlog plus CSV files per topic (attitude,
+position, energy, launch report, rocket, status texts), with a live one-line status.
+Stops on Ctrl-C or after --duration wall seconds and prints a summary.
+
+  python tools/log_telemetry.py --connect udpin:127.0.0.1:14550 --out logs/ --duration 60
+  python tools/log_telemetry.py --spawn --scenario hover50 --launch 60 --duration 5
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+from pathlib import Path
+
+from sitl.analysis.telemetry_logger import TelemetryLogger
+from sitl.mavlink.client import ClientError, VehicleClient, spawn_simulator
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--spawn", action="store_true", help="start a simulator on a free port (default)")
+    where.add_argument("--connect", metavar="URL", help="a running simulator (pymavlink URL)")
+    ap.add_argument("--scenario", choices=("ground", "hover50"), default="hover50", help="for --spawn")
+    ap.add_argument("--speedup", default="1", help="for --spawn (default 1)")
+    ap.add_argument("--launch", type=float, default=None, metavar="V", help="launch at V m/s once connected")
+    ap.add_argument("--out", type=Path, default=Path("telemetry"), help="directory for the files")
+    ap.add_argument("--tlog", type=Path, default=None, help="the .tlog (default OUT/flight.tlog)")
+    ap.add_argument("--duration", type=float, default=None, help="wall seconds (default: until Ctrl-C)")
+    args = ap.parse_args(argv)
+    if args.duration is not None and args.duration <= 0:
+        ap.error("--duration must be positive")
+    stop = {"now": False}
+    signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
+    spawned = None
+    try:
+        if args.connect:
+            client = VehicleClient(args.connect)
+        else:
+            spawned = spawn_simulator(["--scenario", args.scenario], speedup=args.speedup)
+            client = VehicleClient(spawned.url)
+        client.wait_heartbeat(20.0)
+        logger = TelemetryLogger(client, args.out, args.tlog or args.out / "flight.tlog")
+        if args.launch is not None:
+            print(f"launch at {args.launch:g} m/s: MAV_RESULT {client.launch(args.launch)}")
+        interactive = sys.stdout.isatty()
+        summary = logger.run(args.duration, (lambda s: print("\r" + s, end="", flush=True)) if interactive
+                             else None, lambda: stop["now"])
+    except ClientError as exc:
+        print(f"log_telemetry: {exc}", file=sys.stderr)
+        return 1
+    finally:
+        if spawned is not None:
+            spawned.stop()
+    print()
+    span = "" if summary.first_s is None else f", {summary.last_s - summary.first_s:.1f} s of vehicle time"
+    print(f"{summary.messages} messages in {summary.wall_s:.1f} s{span}; files in {args.out}:")
+    for name, n in summary.rows.items():
+        print(f"  {name}.csv: {n} rows")
+    top = sorted(summary.by_type.items(), key=lambda kv: -kv[1])[:8]
+    print("  most frequent: " + ", ".join(f"{k} {v}" for k, v in top))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
