@@ -26,6 +26,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--scenario", choices=("ground", "hover50"), default="hover50", help="for --spawn")
     ap.add_argument("--speedup", default="1", help="for --spawn (default 1)")
     ap.add_argument("--launch", type=float, default=None, metavar="V", help="launch at V m/s once connected")
+    ap.add_argument("--launch-model", choices=("vehicle", "thesis", "momentum"), default="vehicle",
+                    help="recoil model for --launch (default: the vehicle's)")
     ap.add_argument("--out", type=Path, default=Path("telemetry"), help="directory for the files")
     ap.add_argument("--tlog", type=Path, default=None, help="the .tlog (default OUT/flight.tlog)")
     ap.add_argument("--duration", type=float, default=None, help="wall seconds (default: until Ctrl-C)")
@@ -44,7 +46,8 @@ def main(argv: list[str] | None = None) -> int:
         client.wait_heartbeat(20.0)
         logger = TelemetryLogger(client, args.out, args.tlog or args.out / "flight.tlog")
         if args.launch is not None:
-            print(f"launch at {args.launch:g} m/s: MAV_RESULT {client.launch(args.launch)}")
+            code = {"vehicle": 0, "thesis": 1, "momentum": 2}[args.launch_model]
+            print(f"launch at {args.launch:g} m/s: MAV_RESULT {client.launch(args.launch, code)}")
         interactive = sys.stdout.isatty()
         summary = logger.run(args.duration, (lambda s: print("\r" + s, end="", flush=True)) if interactive
                              else None, lambda: stop["now"])
