@@ -2,7 +2,13 @@
 
 from __future__ import annotations
 
+import sys
+from pathlib import Path
+
 import pytest
+
+# tests/ itself on the path, for the shared helpers (helpers.mavproxy).
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from sitl.config import load_vehicle
 

@@ -79,6 +79,9 @@ class VehicleClient:
         self.target_system = target_system
         self.target_component = 1
         self.received = 0
+        # Like any ground station we send a heartbeat every second once we have started
+        # (from recv(), in this thread): the vehicle's GCS failsafe arms on the first one.
+        self._next_heartbeat: float | None = None
 
     def close(self) -> None:
         self.conn.close()
@@ -92,7 +95,10 @@ class VehicleClient:
         want = [types] if isinstance(types, str) else types
         sid = self.target_system if sysid is None else sysid
         while True:
-            left = end - time.monotonic()
+            now = time.monotonic()
+            if self._next_heartbeat is not None and now >= self._next_heartbeat:
+                self.send_heartbeat()
+            left = end - now
             if left <= 0:
                 return None
             m = self.conn.recv_match(type=want, blocking=True, timeout=min(left, 0.2))
@@ -116,7 +122,9 @@ class VehicleClient:
         return hb
 
     def send_heartbeat(self) -> None:
+        """A GCS heartbeat now; from then on one a second (sent from :meth:`recv`)."""
         self.conn.mav.heartbeat_send(MAV.MAV_TYPE_GCS, MAV.MAV_AUTOPILOT_INVALID, 0, 0, 0)
+        self._next_heartbeat = time.monotonic() + 1.0
 
     # --- commands ----------------------------------------------------------------------
 
@@ -163,33 +171,55 @@ class VehicleClient:
 
     # --- missions ----------------------------------------------------------------------
 
-    def upload_mission(self, items: list[Any], timeout_s: float = 10.0, mission_type: int = 0) -> int:
-        """Upload MISSION_ITEM_INT messages (targets set here); returns the MISSION_ACK type."""
+    def upload_mission(self, items: list[Any], timeout_s: float = 10.0, mission_type: int = 0,
+                       retry_s: float = 1.0) -> int:
+        """Upload MISSION_ITEM_INT messages (targets set here); returns the MISSION_ACK type.
+
+        Survives a lossy link: MISSION_COUNT is repeated until the first request
+        comes, every request is answered, and if the final ACK does not come the
+        last item is sent again (the vehicle answers it with the ACK again).
+        """
         mav = self.conn.mav
-        mav.mission_count_send(self.target_system, self.target_component, len(items), mission_type)
         end = time.monotonic() + timeout_s
+        requested = False
+        last_sent = None
         while time.monotonic() < end:
-            m = self.recv(["MISSION_REQUEST_INT", "MISSION_REQUEST", "MISSION_ACK"], end - time.monotonic())
+            if not requested:
+                mav.mission_count_send(self.target_system, self.target_component, len(items), mission_type)
+            m = self.recv(["MISSION_REQUEST_INT", "MISSION_REQUEST", "MISSION_ACK"], retry_s,
+                          lambda m: getattr(m, "mission_type", 0) == mission_type)
             if m is None:
-                break
+                if last_sent is not None and last_sent.seq == len(items) - 1:
+                    mav.send(last_sent)  # our last item or its ACK was lost
+                continue
             if m.get_type() == "MISSION_ACK":
                 return m.type
+            if not 0 <= m.seq < len(items):
+                continue
+            requested = True
             it = items[m.seq]
             it.target_system, it.target_component = self.target_system, self.target_component
             mav.send(it)
+            last_sent = it
         raise ClientError("mission upload did not finish")
 
-    def download_mission(self, timeout_s: float = 10.0, mission_type: int = 0) -> list[Any]:
+    def download_mission(self, timeout_s: float = 10.0, mission_type: int = 0, retries: int = 8,
+                         retry_s: float = 0.5) -> list[Any]:
+        """Download a mission, re-requesting what a lossy link loses."""
         mav = self.conn.mav
-        mav.mission_request_list_send(self.target_system, self.target_component, mission_type)
-        count = self.recv("MISSION_COUNT", 2.0)
+        count = None
+        for _ in range(retries):
+            mav.mission_request_list_send(self.target_system, self.target_component, mission_type)
+            count = self.recv("MISSION_COUNT", retry_s, lambda m: getattr(m, "mission_type", 0) == mission_type)
+            if count is not None:
+                break
         if count is None:
             raise ClientError("no MISSION_COUNT")
         items = []
         for seq in range(count.count):
-            for _ in range(3):
+            for _ in range(retries):
                 mav.mission_request_int_send(self.target_system, self.target_component, seq, mission_type)
-                it = self.recv("MISSION_ITEM_INT", timeout_s / max(count.count, 1), lambda m: m.seq == seq)
+                it = self.recv("MISSION_ITEM_INT", retry_s, lambda m: m.seq == seq)
                 if it is not None:
                     items.append(it)
                     break

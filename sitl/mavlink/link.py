@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import logging
+import struct
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -38,6 +39,8 @@ class LinkStats:
     messages: int = 0
     bad_data: int = 0
     sent: int = 0
+    #: messages we could not pack (a field out of its wire range): a bug, logged, never fatal
+    encode_errors: int = 0
 
 
 @dataclass(eq=False)  # compared and hashed by identity: links are keys of per-link tables
@@ -128,7 +131,12 @@ class Link:
 
     def send(self, msg: Any, addr: Address | None, link_us: int, sysid: int | None = None) -> None:
         """Pack ``msg`` and send it to ``addr`` (None: every destination)."""
-        data = msg.pack(self.codec(sysid))
+        try:
+            data = msg.pack(self.codec(sysid))
+        except (struct.error, OverflowError, ValueError, TypeError):
+            self.stats.encode_errors += 1
+            log.exception("cannot pack %s on %s", msg.get_type(), self.name)
+            return
         for a in ([addr] if addr is not None else self.transport.destinations(link_us)):
             self.transport.send(data, a)
         self.stats.sent += 1

@@ -146,8 +146,20 @@ class MavlinkVehicle:
         """Periodic work of every service, and the telemetry streams."""
         ctx = self.context()
         for svc in (self.heartbeat, self.params, self.missions, self.guided, self.events, self.rocket):
-            self._send(svc.tick(ctx), None, ctx)
-        for link, msgs in self.telemetry.tick(ctx, self.links):
+            try:
+                outs = svc.tick(ctx)
+            except Exception:  # noqa: BLE001 - a bug in one service must not silence the others
+                self.handler_errors += 1
+                log.exception("%s.tick failed", type(svc).__name__)
+                continue
+            self._send(outs, None, ctx)
+        try:
+            due = self.telemetry.tick(ctx, self.links)
+        except Exception:  # noqa: BLE001 - as above: keep the heartbeat and the link alive
+            self.handler_errors += 1
+            log.exception("telemetry failed")
+            due = []
+        for link, msgs in due:
             for m in msgs:
                 link.send(m, None, ctx.link_us)
 

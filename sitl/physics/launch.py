@@ -84,12 +84,20 @@ def resolve_settings(launcher: LauncherParams, model: str | None = None,
     return s
 
 
+#: The launcher's rating: faster than this is not a launch a 1 kg hobby rocket can make
+#: (and the physics would be asked to integrate nonsense).
+MAX_LAUNCH_SPEED_MPS = 500.0
+
+
 def check_launch_request(rocket_speed_mps: float, rocket_loaded: bool) -> Refusal | None:
     """What is wrong with the request itself, whatever the vehicle's state (None: nothing)."""
     if not math.isfinite(rocket_speed_mps):
         return Refusal("not_finite", f"launch velocity must be a finite number, got {rocket_speed_mps}", False)
     if rocket_speed_mps <= 0.0:
         return Refusal("not_positive", f"launch velocity must be positive, got {rocket_speed_mps:g} m/s", False)
+    if rocket_speed_mps > MAX_LAUNCH_SPEED_MPS:
+        return Refusal("too_fast", f"launch velocity {rocket_speed_mps:g} m/s is above the launcher's "
+                                   f"{MAX_LAUNCH_SPEED_MPS:g} m/s", False)
     if not rocket_loaded:
         return Refusal("no_rocket", "no rocket loaded (reset the scenario to reload)", False)
     return None

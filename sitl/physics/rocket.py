@@ -26,7 +26,7 @@ def _accel(vel: Vec3, k: float, g: float) -> Vec3:
     """Gravity plus drag ``−k |v| v`` with ``k = ½ ρ C_d A / m``."""
     if k == 0.0:
         return (0.0, 0.0, g)
-    s = math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2)
+    s = math.sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2])
     return (-k * s * vel[0], -k * s * vel[1], g - k * s * vel[2])
 
 
@@ -49,6 +49,8 @@ def rocket_step(state: RocketState, dt_s: float, mass_kg: float, drag_area_m2: f
     s = dt_s / 6.0
     p1 = tuple(a + s * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(p, k1p, k2p, k3p, k4p))
     v1 = tuple(a + s * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(v, k1v, k2v, k3v, k4v))
+    if not math.isfinite(sum(p1) + sum(v1)):
+        return RocketState(p, v, in_flight=False)  # lost: keep the last finite state, stop flying it
     if p1[2] >= 0.0:
         # Ground: interpolate the crossing of down = 0 inside the step.
         frac = p[2] / (p[2] - p1[2]) if p1[2] != p[2] else 1.0

@@ -13,7 +13,7 @@ from sitl.autopilot.mission_io import load_mission_file
 from sitl.analysis.reproduction import load_printed
 
 from conftest import MISSIONS, ROOT
-from test_mavproxy import MavProxy
+from helpers.mavproxy import MavProxy
 
 pytestmark = pytest.mark.e2e
 TOOLS = ROOT / "tools"

@@ -124,7 +124,8 @@ def test_thesis_model_refuses_below_the_minimum_with_the_reason(thesis_vehicle):
 
 
 @pytest.mark.parametrize("speed,code", [(float("nan"), "not_finite"), (float("inf"), "not_finite"),
-                                        (0.0, "not_positive"), (-5.0, "not_positive")])
+                                        (0.0, "not_positive"), (-5.0, "not_positive"),
+                                        (3.0e38, "too_fast"), (501.0, "too_fast")])
 def test_bad_velocities_are_refused(default_vehicle, speed, code):
     sim = _hover_sim(default_vehicle)
     out = sim.launch(speed)

@@ -39,6 +39,8 @@ log = logging.getLogger(__name__)
 DUPLICATE_WINDOW_US = 1_000_000
 FORCE_MAGIC = (21196.0, 2989.0)
 RESET_SCENARIOS = {0: None, 1: "ground", 2: "hover50"}
+#: ArduPilot refuses a home this far from its origin (the EKF origin); so do we.
+HOME_MAX_DISTANCE_M = 50_000.0
 GLOBAL_AMSL_FRAMES = (MAV.MAV_FRAME_GLOBAL, MAV.MAV_FRAME_GLOBAL_INT)
 GLOBAL_RELATIVE_FRAMES = (MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT, MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT_INT,
                           MAV.MAV_FRAME_GLOBAL_TERRAIN_ALT, MAV.MAV_FRAME_GLOBAL_TERRAIN_ALT_INT)
@@ -236,6 +238,10 @@ class CommandService:
             if not all(math.isfinite(v) for v in (lat, lon, alt)) or abs(lat) > 90 or abs(lon) > 180:
                 return Outcome(Result.DENIED, "DO_SET_HOME: position not valid"), []
             target = ap.local.geodetic_to_ned(GeoPoint(lat, lon, alt))
+        dist = math.sqrt(sum(c * c for c in target))
+        if dist > HOME_MAX_DISTANCE_M:
+            return Outcome(Result.DENIED, f"DO_SET_HOME: {dist / 1000:.0f} km from the origin "
+                                          f"(at most {HOME_MAX_DISTANCE_M / 1000:.0f} km)"), []
         out = ap.set_home(target)
         extra = [Out(m) for m in self.telemetry.encode(MAV.MAVLINK_MSG_ID_HOME_POSITION, ctx) or []]
         return out, extra

@@ -29,6 +29,7 @@ from sitl.mavlink.services.base import ALL, REPLY, Context, Inbound, Out, status
 TIMEOUT_US = 1_500_000
 RETRIES = 5
 DOWNLOAD_IDLE_US = 3_000_000
+COMPLETED_MEMORY_US = 5_000_000
 MAX_ITEMS = 1000
 GLOBAL_FRAMES = {int(f) for f in (Frame.GLOBAL, Frame.GLOBAL_RELATIVE_ALT, Frame.GLOBAL_INT,
                                   Frame.GLOBAL_RELATIVE_ALT_INT, Frame.GLOBAL_TERRAIN_ALT,
@@ -97,6 +98,9 @@ class MissionService:
     def __init__(self) -> None:
         self.stores: dict[int, list[MissionItem]] = {t: [] for t in MISSION_TYPES}
         self.upload: Upload | None = None
+        #: the last completed upload: (partner, mission type, count, link µs), so that a client whose
+        #: final MISSION_ACK was lost and who sends its last item again is answered again
+        self._completed: tuple[tuple[int, int], int, int, int] | None = None
         self.downloads: dict[tuple[Any, Any], Download] = {}
         self.completed_uploads = 0
         self.failed_uploads = 0
@@ -155,7 +159,12 @@ class MissionService:
             return []
         up = self.upload
         partner = (inb.src_system, inb.src_component)
-        if up is None or up.partner != partner or getattr(m, "mission_type", 0) != up.mission_type:
+        mtype = getattr(m, "mission_type", 0)
+        if up is None or up.partner != partner or mtype != up.mission_type:
+            done = self._completed
+            if done is not None and done[0] == partner and done[1] == mtype and m.seq == done[2] - 1 \
+                    and ctx.link_us - done[3] < COMPLETED_MEMORY_US:
+                return [self._ack(REPLY, partner, MAV.MAV_MISSION_ACCEPTED, mtype)]
             return []  # not in a transfer with this peer: nothing to answer (stray or late item)
         expected = len(up.items)
         if m.seq != expected:
@@ -173,6 +182,7 @@ class MissionService:
         self.upload = None
         self._commit(ctx, up.mission_type, up.items)
         self.completed_uploads += 1
+        self._completed = (partner, up.mission_type, up.count, ctx.link_us)
         return [self._ack(up.dest, partner, MAV.MAV_MISSION_ACCEPTED, up.mission_type)]
 
     def on_MISSION_ITEM_INT(self, inb: Inbound, ctx: Context) -> list[Out]:

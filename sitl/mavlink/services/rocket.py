@@ -13,6 +13,7 @@ import math
 
 from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET, ROCKET_SYSID_OFFSET
 from sitl.mavlink.services.base import Context, Out
+from sitl.mavlink.services.telemetry import i16, i32
 
 POSITION_PERIOD_US = 100_000
 HEARTBEAT_PERIOD_US = 1_000_000
@@ -51,9 +52,9 @@ class RocketService:
             v = rocket.vel_ned_mps if rocket.in_flight else (0.0, 0.0, 0.0)
             hdg = int(round(math.degrees(math.atan2(v[1], v[0])) % 360 * 100)) % 36000
             out.append(Out(MAV.MAVLink_global_position_int_message(
-                ctx.time_boot_ms, int(round(g.lat_deg * 1e7)), int(round(g.lon_deg * 1e7)),
-                int(round(g.alt_m * 1000)), int(round((-rocket.pos_ned_m[2] + ap.home_ned[2]) * 1000)),
-                int(round(v[0] * 100)), int(round(v[1] * 100)), int(round(v[2] * 100)), hdg), sysid=sysid))
+                ctx.time_boot_ms, i32(g.lat_deg * 1e7), i32(g.lon_deg * 1e7),
+                i32(g.alt_m * 1000), i32((-rocket.pos_ned_m[2] + ap.home_ned[2]) * 1000),
+                i16(v[0] * 100), i16(v[1] * 100), i16(v[2] * 100), hdg), sysid=sysid))
         if not rocket.in_flight:
             self._done = True
         return out

@@ -49,6 +49,25 @@ MAG_NED_GAUSS = (0.17, 0.01, 0.48)
 UINT16_MAX = 65535
 
 
+def clamp_int(x: float, lo: int, hi: int) -> int:
+    """``x`` rounded into an integer field's range (NaN → 0): a wire field never overflows."""
+    if x != x:
+        return 0
+    return int(max(lo, min(hi, round(x)))) if math.isfinite(x) else (hi if x > 0 else lo)
+
+
+def i32(x: float) -> int:
+    return clamp_int(x, -2**31, 2**31 - 1)
+
+
+def i16(x: float) -> int:
+    return clamp_int(x, -2**15, 2**15 - 1)
+
+
+def u16(x: float) -> int:
+    return clamp_int(x, 0, 2**16 - 1)
+
+
 def _hdg_cdeg(yaw: float) -> int:
     return int(round(math.degrees(yaw) % 360.0 * 100)) % 36000
 
@@ -64,8 +83,8 @@ def _sys_status(ctx: Context) -> Any:
     cap = sim.vehicle.battery.capacity_mah
     remaining = int(max(0.0, min(100.0, 100.0 * (1.0 - b.consumed_mah / cap))))
     return M.MAVLink_sys_status_message(SENSORS | PREARM, SENSORS | PREARM, health | flags, 200,
-                                        int(b.voltage_v * 1000) if b.voltage_v else UINT16_MAX,
-                                        int(b.current_a * 100), remaining, 0, 0, 0, 0, 0, 0)
+                                        u16(b.voltage_v * 1000) if b.voltage_v else UINT16_MAX,
+                                        i16(b.current_a * 100), remaining, 0, 0, 0, 0, 0, 0)
 
 
 def _geo(ctx: Context):
@@ -97,8 +116,8 @@ def _global_position(ctx: Context) -> Any:
     rel = ap.altitude_above_home()
     v = s.vel_ned_mps
     return M.MAVLink_global_position_int_message(
-        ctx.time_boot_ms, int(round(g.lat_deg * 1e7)), int(round(g.lon_deg * 1e7)), int(round(g.alt_m * 1000)),
-        int(round(rel * 1000)), int(round(v[0] * 100)), int(round(v[1] * 100)), int(round(v[2] * 100)),
+        ctx.time_boot_ms, i32(g.lat_deg * 1e7), i32(g.lon_deg * 1e7), i32(g.alt_m * 1000),
+        i32(rel * 1000), i16(v[0] * 100), i16(v[1] * 100), i16(v[2] * 100),
         _hdg_cdeg(euler_from_quat(s.q_wxyz)[2]))
 
 
@@ -108,9 +127,9 @@ def _gps_raw(ctx: Context) -> Any:
     v = s.vel_ned_mps
     gs = math.hypot(v[0], v[1])
     cog = _hdg_cdeg(math.atan2(v[1], v[0])) if gs > 0.1 else 0
-    return M.MAVLink_gps_raw_int_message(ctx.sim_us, M.GPS_FIX_TYPE_3D_FIX, int(round(g.lat_deg * 1e7)),
-                                         int(round(g.lon_deg * 1e7)), int(round(g.alt_m * 1000)), 80, 120,
-                                         int(round(gs * 100)), cog, 14, int(round(g.alt_m * 1000)),
+    return M.MAVLink_gps_raw_int_message(ctx.sim_us, M.GPS_FIX_TYPE_3D_FIX, i32(g.lat_deg * 1e7),
+                                         i32(g.lon_deg * 1e7), i32(g.alt_m * 1000), 80, 120,
+                                         u16(gs * 100), cog, 14, i32(g.alt_m * 1000),
                                          300, 500, 100, 0, 0)
 
 
@@ -119,7 +138,7 @@ def _vfr_hud(ctx: Context) -> Any:
     s = sim.state
     v = s.vel_ned_mps
     gs = math.hypot(v[0], v[1])
-    thr = int(round(100.0 * sum(sim.throttle) / 4.0)) if sim.armed else 0
+    thr = u16(100.0 * sum(sim.throttle) / 4.0) if sim.armed else 0
     return M.MAVLink_vfr_hud_message(gs, gs, int(_hdg_cdeg(euler_from_quat(s.q_wxyz)[2]) / 100), thr,
                                      _geo(ctx).alt_m, -v[2])
 
@@ -138,12 +157,12 @@ def _highres_imu(ctx: Context) -> Any:
 def _battery(ctx: Context) -> Any:
     sim = ctx.sim
     b, p = sim.battery, sim.vehicle.battery
-    cell_mv = int(b.voltage_v * 1000 / p.cells) if b.voltage_v else UINT16_MAX
+    cell_mv = u16(b.voltage_v * 1000 / p.cells) if b.voltage_v else UINT16_MAX
     cells = [cell_mv] * min(p.cells, 10) + [UINT16_MAX] * (10 - min(p.cells, 10))
     remaining = int(max(0.0, min(100.0, 100.0 * (1.0 - b.consumed_mah / p.capacity_mah))))
     left_s = int((p.capacity_mah - b.consumed_mah) / 1000.0 / b.current_a * 3600) if b.current_a > 0.1 else 0
     return M.MAVLink_battery_status_message(0, M.MAV_BATTERY_FUNCTION_ALL, M.MAV_BATTERY_TYPE_LIPO, 32767,
-                                            cells, int(b.current_a * 100), int(b.consumed_mah), -1, remaining,
+                                            cells, i16(b.current_a * 100), i32(b.consumed_mah), -1, remaining,
                                             max(0, left_s))
 
 
@@ -162,8 +181,8 @@ def _home(ctx: Context) -> Any:
     ap = ctx.sim.autopilot
     h = ap.home_ned
     g = ap.local.ned_to_geodetic(h)
-    return M.MAVLink_home_position_message(int(round(g.lat_deg * 1e7)), int(round(g.lon_deg * 1e7)),
-                                           int(round(g.alt_m * 1000)), h[0], h[1], h[2], (1, 0, 0, 0),
+    return M.MAVLink_home_position_message(i32(g.lat_deg * 1e7), i32(g.lon_deg * 1e7),
+                                           i32(g.alt_m * 1000), h[0], h[1], h[2], (1, 0, 0, 0),
                                            0.0, 0.0, 0.0, ctx.sim_us)
 
 

@@ -1,0 +1,105 @@
+"""The mission protocol abused: odd counts, out of order, duplicates, early ACKs, vanishing clients."""
+
+from __future__ import annotations
+
+import time
+
+import pytest
+
+from sitl.mavlink.client import mission_item
+from sitl.mavlink.dialect import MAV
+
+pytestmark = pytest.mark.e2e
+
+
+def _item(seq):
+    return mission_item(seq, 3, 16, lat_deg=54.6483, lon_deg=24.0622, alt_m=40.0 + seq)
+
+
+def _send_item(target, seq):
+    it = _item(seq)
+    it.target_system, it.target_component = 1, 1
+    target.client.conn.mav.send(it)
+
+
+def test_count_65535_is_refused(target):
+    c = target.client
+    c.conn.mav.mission_count_send(1, 1, 65535, 0)
+    assert c.recv("MISSION_ACK", 2.0).type == MAV.MAV_MISSION_NO_SPACE
+    target.check_healthy()
+
+
+def test_count_0_clears_then_reupload(target):
+    c = target.client
+    c.conn.mav.mission_count_send(1, 1, 0, 0)
+    assert c.recv("MISSION_ACK", 2.0).type == MAV.MAV_MISSION_ACCEPTED
+    assert target.mission() == []
+    target.upload_reference_mission()  # a valid transfer puts it back
+    target.check_healthy()
+
+
+def test_out_of_order_and_duplicate_items(target):
+    c = target.client
+    c.conn.mav.mission_count_send(1, 1, 3, 0)
+    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 0
+    _send_item(target, 2)  # out of order: re-requested
+    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 0
+    _send_item(target, 0)
+    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 1
+    _send_item(target, 0)  # duplicate
+    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 1
+    _send_item(target, 1)
+    _send_item(target, 1)
+    _send_item(target, 2)
+    acks = []
+    end = time.monotonic() + 2.0
+    while time.monotonic() < end:
+        m = c.recv(["MISSION_ACK", "MISSION_REQUEST_INT"], 0.3)
+        if m is not None and m.get_type() == "MISSION_ACK":
+            acks.append(m.type)
+    assert acks == [MAV.MAV_MISSION_ACCEPTED]
+    assert [s[0] for s in target.mission()] == [0, 1, 2]
+    target.upload_reference_mission()
+    target.check_healthy()
+
+
+def test_ack_before_the_end_keeps_the_old_mission(target):
+    c = target.client
+    c.conn.mav.mission_count_send(1, 1, 4, 0)
+    c.recv("MISSION_REQUEST_INT", 2.0)
+    _send_item(target, 0)
+    c.conn.mav.mission_ack_send(1, 1, MAV.MAV_MISSION_ACCEPTED, 0)
+    assert "cancelled" in c.recv("STATUSTEXT", 2.0).text
+    target.check_healthy()
+
+
+def test_client_vanishes_mid_upload(target):
+    c = target.client
+    c.conn.mav.mission_count_send(1, 1, 5, 0)
+    c.recv("MISSION_REQUEST_INT", 2.0)
+    _send_item(target, 0)
+    # Gone.  The vehicle re-requests item 1 five times, 1.5 s apart, then gives up.
+    requests = 0
+    ack = None
+    end = time.monotonic() + 12.0
+    while time.monotonic() < end and ack is None:
+        m = c.recv(["MISSION_REQUEST_INT", "MISSION_ACK"], 1.0)
+        if m is None:
+            continue
+        if m.get_type() == "MISSION_ACK":
+            ack = m
+        elif m.seq == 1:
+            requests += 1
+    assert ack is not None and ack.type == MAV.MAV_MISSION_OPERATION_CANCELLED
+    assert requests >= 5
+    target.check_healthy()  # the old mission stays
+
+
+def test_client_vanishes_mid_download(target):
+    c = target.client
+    c.conn.mav.mission_request_list_send(1, 1, 0)
+    assert c.recv("MISSION_COUNT", 2.0).count == 3
+    c.conn.mav.mission_request_int_send(1, 1, 0, 0)
+    c.recv("MISSION_ITEM_INT", 2.0)
+    time.sleep(3.5)  # gone: the download times out quietly
+    target.check_healthy()
