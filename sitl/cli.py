@@ -161,6 +161,15 @@ def main(argv: list[str] | None = None) -> int:
             tlog.close()
     print(f"sitl: stopped after {stats.sim_s:.1f} s simulated in {stats.wall_s:.1f} s "
           f"({stats.real_time_factor:.1f}x)", flush=True)
+    for link in links:
+        st = link.stats
+        line = (f"sitl: {link.name}: {st.datagrams} datagrams in, {st.messages} messages, "
+                f"{st.bad_data} bad, {st.sent} sent")
+        if link.signing_enabled:
+            sc = link.signing_counters()
+            line += (f"; signing: {sc['goodsig']} good, {sc['rejected']} rejected ({sc['unsigned']} "
+                     f"unsigned, {sc['badsig']} bad signatures or replays)")
+        print(line, flush=True)
     if sim.status is not SimulationStatus.RUNNING:
         print(f"sitl: {sim.status_reason}", file=sys.stderr)
         return 1

@@ -59,12 +59,16 @@ class Spawned:
 
 
 def spawn_simulator(extra_args: Iterable[str] = (), port: int | None = None,
-                    speedup: str = "max", quiet: bool = True) -> Spawned:
-    """Start ``python -m sitl`` sending to a free loopback port we listen on."""
+                    speedup: str = "max", quiet: bool = True, capture: bool = False) -> Spawned:
+    """Start ``python -m sitl`` sending to a free loopback port we listen on.
+
+    ``capture``: keep its stdout (read ``process.stdout`` after :meth:`Spawned.stop`).
+    """
     port = port or free_udp_port()
     args = [sys.executable, "-m", "sitl", "--out", f"udp:127.0.0.1:{port}", "--speedup", speedup, *extra_args]
-    out = subprocess.DEVNULL if quiet else None
-    proc = subprocess.Popen(args, stdout=out, stderr=subprocess.PIPE if quiet else None)
+    out = subprocess.PIPE if capture else (subprocess.DEVNULL if quiet else None)
+    proc = subprocess.Popen(args, stdout=out, stderr=subprocess.PIPE if quiet else None,
+                            text=capture or None)
     return Spawned(proc, port, f"udpin:127.0.0.1:{port}")
 
 
