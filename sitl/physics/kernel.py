@@ -1,11 +1,14 @@
 """The per-step numerical kernel: rotor lag, rotor wrench, rigid body, RK4.
 
-This is the hot loop (1000 calls per simulated second), written once, in the
-subset of Python that numba compiles: floats and tuples of floats, no objects.
-When numba is importable the functions are compiled at first use (cached on
-disk), which makes a step about ten times faster; otherwise, or with the
-environment variable ``SITL_NO_NUMBA=1``, the very same source runs in the
-interpreter.  ``tests/unit/test_kernel.py`` checks both agree.
+This is the hot loop (1000 calls per simulated second), written with floats
+and tuples of floats only.  This file is the reference.  ``_kernel.c`` is its
+line-for-line C translation, built as an optional extension when the package
+is installed (a C compiler is needed; without one the install still succeeds):
+when it is importable :func:`rk4_step` is the C one, about four times faster
+per step; otherwise, or with ``SITL_KERNEL=python`` in the environment, this
+interpreted code runs.  ``tests/unit/test_kernel.py`` checks both agree.
+(numba compiled this same code at first, but its LLVM runtime alone costs
+about 140 MB of memory, above the 150 MB the whole simulator may use.)
 
 The equations are those of :mod:`sitl.physics.rigid_body` and
 :mod:`sitl.physics.rotors` (which remain the readable reference and are used
@@ -23,7 +26,6 @@ from __future__ import annotations
 
 import math
 import os
-import types
 
 N_CONSTANTS = 45
 
@@ -144,22 +146,14 @@ def rk4_step(x, w0, cmd, e, dt, c):
     return (n0, n1, n2, n3, n4, n5, n6, n7, n8, n9, n10, n11, n12, e1, e2, e3, e4)
 
 
-#: The interpreted kernel, always available (for tests, and SITL_NO_NUMBA=1): the same
-#: code object bound to the interpreted helpers.
-py_rk4_step = types.FunctionType(rk4_step.__code__, {**globals()}, "py_rk4_step")
+#: The interpreted kernel, always available (tests compare the engines with it).
+py_rk4_step = rk4_step
 
-#: Which engine runs :func:`rk4_step`: "numba" or "python".
+#: Which engine runs :func:`rk4_step`: "c" or "python".
 ENGINE = "python"
-if os.environ.get("SITL_NO_NUMBA", "") in ("", "0"):
+if os.environ.get("SITL_KERNEL", "") != "python":
     try:
-        import numba
-    except ImportError:  # numba is optional at run time: same physics, slower
-        numba = None
-    if numba is not None:
-        _wrench = numba.njit(cache=True)(_wrench)
-        _deriv = numba.njit(cache=True)(_deriv)
-        # An explicit signature: compiled (or loaded from the cache) once at import, and
-        # integer arguments are converted instead of compiling a second specialisation.
-        rk4_step = numba.njit("UniTuple(f8, 17)(UniTuple(f8, 13), UniTuple(f8, 4), UniTuple(f8, 4), "
-                              "UniTuple(f8, 6), f8, UniTuple(f8, 45))", cache=True)(rk4_step)
-        ENGINE = "numba"
+        from sitl.physics._kernel import rk4_step  # noqa: F811 - the compiled twin
+        ENGINE = "c"
+    except ImportError:  # not built (no compiler at install time): same physics, slower
+        pass

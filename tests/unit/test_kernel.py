@@ -50,4 +50,11 @@ def test_engines_agree_with_the_reference(default_vehicle, drag):
 
 
 def test_engine_is_reported():
-    assert kernel.ENGINE in ("numba", "python")
+    assert kernel.ENGINE in ("c", "python")
+
+
+def test_compiled_kernel_rejects_malformed_input():
+    if kernel.ENGINE != "c":
+        pytest.skip("the C kernel is not built here")
+    with pytest.raises(ValueError, match="expected 13 values"):
+        kernel.rk4_step((0.0,) * 12, W0, CMD, EXT, 0.001, (1.0,) * 45)

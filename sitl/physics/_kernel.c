@@ -1,0 +1,158 @@
+/*
+ * The physics step kernel in C: a line-for-line translation of sitl/physics/kernel.py
+ * (rotor lag solved exactly, rotor wrench, rigid-body derivative, RK4, quaternion
+ * renormalisation).  kernel.py is the reference and the documentation; this file only
+ * makes it fast.  tests/unit/test_kernel.py checks that both give the same step.
+ *
+ * rk4_step(x: 13 floats, w0: 4, cmd: 4, e: 6, dt: float, c: 45) -> 17-tuple
+ * (see kernel.py for the meaning of each element and the constants layout).
+ *
+ * Built as an optional extension (pyproject.toml): without a C compiler the package
+ * still installs and runs the interpreted kernel.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+
+#define N_CONSTANTS 45
+
+static int read_floats(PyObject *seq, double *out, Py_ssize_t n, const char *what)
+{
+    PyObject *fast = PySequence_Fast(seq, what);
+    if (fast == NULL)
+        return -1;
+    if (PySequence_Fast_GET_SIZE(fast) != n) {
+        PyErr_Format(PyExc_ValueError, "%s: expected %zd values, got %zd", what, n,
+                     PySequence_Fast_GET_SIZE(fast));
+        Py_DECREF(fast);
+        return -1;
+    }
+    PyObject **items = PySequence_Fast_ITEMS(fast);
+    for (Py_ssize_t i = 0; i < n; i++) {
+        out[i] = PyFloat_AsDouble(items[i]);
+        if (out[i] == -1.0 && PyErr_Occurred()) {
+            Py_DECREF(fast);
+            return -1;
+        }
+    }
+    Py_DECREF(fast);
+    return 0;
+}
+
+/* Rotor wrench plus the external one: out = fx, fy, fz, tx, ty, tz (body frame). */
+static void wrench(double w1, double w2, double w3, double w4, const double *c, const double *e, double *out)
+{
+    double ka = c[20];
+    double s1 = w1 * w1, s2 = w2 * w2, s3 = w3 * w3, s4 = w4 * w4;
+    double t1 = ka * s1, t2 = ka * s2, t3 = ka * s3, t4 = ka * s4;
+    out[0] = e[0];
+    out[1] = e[1];
+    out[2] = -(t1 + t2 + t3 + t4) + e[2];
+    out[3] = -(c[27] * t1 + c[28] * t2 + c[29] * t3 + c[30] * t4) + e[3];
+    out[4] = c[23] * t1 + c[24] * t2 + c[25] * t3 + c[26] * t4 + e[4];
+    out[5] = c[21] * (c[31] * s1 + c[32] * s2 + c[33] * s3 + c[34] * s4) + e[5];
+}
+
+/* dx/dt of the 13-state rigid body under the body wrench f (6 values). */
+static void deriv(const double *x, const double *f, const double *c, double *d)
+{
+    double w = x[6], qx = x[7], qy = x[8], qz = x[9];
+    double p = x[10], q = x[11], r = x[12];
+    double fx = f[0], fy = f[1], fz = f[2];
+    if (c[35] != 0.0) {
+        double vn = x[3] - c[42], ve = x[4] - c[43], vd = x[5] - c[44];
+        double u = (1 - 2 * (qy * qy + qz * qz)) * vn + 2 * (qx * qy + w * qz) * ve + 2 * (qx * qz - w * qy) * vd;
+        double v = 2 * (qx * qy - w * qz) * vn + (1 - 2 * (qx * qx + qz * qz)) * ve + 2 * (qy * qz + w * qx) * vd;
+        double s = 2 * (qx * qz + w * qy) * vn + 2 * (qy * qz - w * qx) * ve + (1 - 2 * (qx * qx + qy * qy)) * vd;
+        fx -= c[36] * u + c[39] * fabs(u) * u;
+        fy -= c[37] * v + c[40] * fabs(v) * v;
+        fz -= c[38] * s + c[41] * fabs(s) * s;
+    }
+    double im = c[0];
+    double an = ((1 - 2 * (qy * qy + qz * qz)) * fx + 2 * (qx * qy - w * qz) * fy + 2 * (qx * qz + w * qy) * fz) * im;
+    double ae = (2 * (qx * qy + w * qz) * fx + (1 - 2 * (qx * qx + qz * qz)) * fy + 2 * (qy * qz - w * qx) * fz) * im;
+    double ad = (2 * (qx * qz - w * qy) * fx + 2 * (qy * qz + w * qx) * fy + (1 - 2 * (qx * qx + qy * qy)) * fz) * im;
+    ad += c[1];
+    double hx = c[2] * p + c[3] * q + c[4] * r;
+    double hy = c[5] * p + c[6] * q + c[7] * r;
+    double hz = c[8] * p + c[9] * q + c[10] * r;
+    double mx = f[3] - (q * hz - r * hy);
+    double my = f[4] - (r * hx - p * hz);
+    double mz = f[5] - (p * hy - q * hx);
+    d[0] = x[3];
+    d[1] = x[4];
+    d[2] = x[5];
+    d[3] = an;
+    d[4] = ae;
+    d[5] = ad;
+    d[6] = 0.5 * (-qx * p - qy * q - qz * r);
+    d[7] = 0.5 * (w * p + qy * r - qz * q);
+    d[8] = 0.5 * (w * q - qx * r + qz * p);
+    d[9] = 0.5 * (w * r + qx * q - qy * p);
+    d[10] = c[11] * mx + c[12] * my + c[13] * mz;
+    d[11] = c[14] * mx + c[15] * my + c[16] * mz;
+    d[12] = c[17] * mx + c[18] * my + c[19] * mz;
+}
+
+static PyObject *rk4_step(PyObject *self, PyObject *args)
+{
+    PyObject *xo, *w0o, *cmdo, *eo, *co;
+    double dt;
+    double x[13], w0[4], cmd[4], e[6], c[N_CONSTANTS];
+    if (!PyArg_ParseTuple(args, "OOOOdO", &xo, &w0o, &cmdo, &eo, &dt, &co))
+        return NULL;
+    if (read_floats(xo, x, 13, "x") || read_floats(w0o, w0, 4, "w0") || read_floats(cmdo, cmd, 4, "cmd")
+        || read_floats(eo, e, 6, "e") || read_floats(co, c, N_CONSTANTS, "constants"))
+        return NULL;
+
+    double half = exp(-0.5 * dt / c[22]);
+    double full = half * half;
+    double mid[4], end[4];
+    for (int i = 0; i < 4; i++) {
+        mid[i] = cmd[i] + (w0[i] - cmd[i]) * half;
+        end[i] = cmd[i] + (w0[i] - cmd[i]) * full;
+    }
+    double fa[6], fb[6], fc[6];
+    wrench(w0[0], w0[1], w0[2], w0[3], c, e, fa);
+    wrench(mid[0], mid[1], mid[2], mid[3], c, e, fb);
+    wrench(end[0], end[1], end[2], end[3], c, e, fc);
+
+    double h = 0.5 * dt, k1[13], k2[13], k3[13], k4[13], y[13], n[13];
+    deriv(x, fa, c, k1);
+    for (int i = 0; i < 13; i++) y[i] = x[i] + h * k1[i];
+    deriv(y, fb, c, k2);
+    for (int i = 0; i < 13; i++) y[i] = x[i] + h * k2[i];
+    deriv(y, fb, c, k3);
+    for (int i = 0; i < 13; i++) y[i] = x[i] + dt * k3[i];
+    deriv(y, fc, c, k4);
+    double s = dt / 6.0;
+    for (int i = 0; i < 13; i++) n[i] = x[i] + s * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    /* Renormalise the quaternion: RK4 drifts off the unit sphere by O(dt^5) a step. */
+    double qn = sqrt(n[6] * n[6] + n[7] * n[7] + n[8] * n[8] + n[9] * n[9]);
+    if (qn > 0.0) {
+        n[6] /= qn;
+        n[7] /= qn;
+        n[8] /= qn;
+        n[9] /= qn;
+    }
+    PyObject *out = PyTuple_New(17);
+    if (out == NULL)
+        return NULL;
+    for (int i = 0; i < 13; i++) PyTuple_SET_ITEM(out, i, PyFloat_FromDouble(n[i]));
+    for (int i = 0; i < 4; i++) PyTuple_SET_ITEM(out, 13 + i, PyFloat_FromDouble(end[i]));
+    return out;
+}
+
+static PyMethodDef methods[] = {
+    {"rk4_step", rk4_step, METH_VARARGS, "One physics step (see sitl.physics.kernel.rk4_step)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_kernel",
+                                    "The physics step kernel in C (sitl.physics.kernel is the reference).",
+                                    -1, methods};
+
+PyMODINIT_FUNC PyInit__kernel(void)
+{
+    return PyModule_Create(&module);
+}
