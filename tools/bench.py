@@ -11,6 +11,11 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
   services, default telemetry sent over UDP to a loopback sink): ``sitl_rtf``;
 * ``ack``: a simulator process at real time, a pymavlink client on loopback,
   COMMAND_LONG → COMMAND_ACK round trips: ``command_ack_p50_ms``, ``_p99_ms``;
+* ``memory``: the simulator process's peak resident memory while it runs as
+  fast as possible with telemetry (``rss_mb``);
+* ``bisection``: ``tools/bisect_velocity.py --spawn --function velocity``, the
+  24-iteration bisection through the link, simulator start included
+  (``bisection_wall_s``);
 * ``rotorpy``: RotorPy's ``Multirotor`` + ``SE3Control`` hovering at 1 kHz for
   the same simulated time, when ``import rotorpy`` works (``pip install rotorpy``).
 
@@ -112,6 +117,43 @@ def bench_command_ack(n: int) -> dict[str, float]:
             "command_ack_lost": n - len(times)}
 
 
+def bench_memory(sim_s: float) -> dict[str, float]:
+    """Peak RSS (VmHWM) of a simulator process flying as fast as possible for ``sim_s``."""
+    import subprocess
+    from sitl.mavlink.client import free_udp_port
+
+    port = free_udp_port()
+    proc = subprocess.Popen([sys.executable, "-m", "sitl", "--scenario", "hover50", "--speedup", "max",
+                             "--duration", str(sim_s), "--out", f"udp:127.0.0.1:{port}"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    peak = 0.0
+    while proc.poll() is None:
+        try:
+            with open(f"/proc/{proc.pid}/status") as f:
+                for line in f:
+                    if line.startswith("VmHWM:"):
+                        peak = max(peak, int(line.split()[1]) / 1024.0)
+        except OSError:
+            break
+        time.sleep(0.05)
+    return {"rss_mb": round(peak, 1)}
+
+
+def bench_bisection() -> dict[str, float]:
+    """The bisection tool through the link, as a user runs it; its own wall_s and the process's."""
+    import subprocess
+    from pathlib import Path
+
+    tool = Path(__file__).resolve().parent / "bisect_velocity.py"
+    t0 = time.perf_counter()
+    r = subprocess.run([sys.executable, str(tool), "--spawn", "--function", "velocity", "--json"],
+                       capture_output=True, text=True, timeout=120)
+    total = time.perf_counter() - t0
+    d = json.loads(r.stdout.strip().splitlines()[-1])
+    return {"bisection_wall_s": d["wall_s"], "bisection_process_s": round(total, 3),
+            "bisection_iterations": len(d["iterations"])}
+
+
 def bench_rotorpy(sim_s: float) -> dict[str, float] | None:
     """RotorPy 3.0 Multirotor + SE3Control hovering at 1 kHz, or None if absent."""
     try:
@@ -165,6 +207,13 @@ def main(argv: list[str] | None = None) -> int:
     out.update(bench_command_ack(args.acks))
     print(f"  p50 {out['command_ack_p50_ms']} ms, p99 {out['command_ack_p99_ms']} ms, "
           f"lost {out['command_ack_lost']}")
+    print("simulator process memory, as fast as possible for 60 s simulated ...", flush=True)
+    out.update(bench_memory(60.0))
+    print(f"  peak RSS {out['rss_mb']} MB")
+    print("bisection through the link (tools/bisect_velocity.py --spawn --function velocity) ...", flush=True)
+    out.update(bench_bisection())
+    print(f"  {out['bisection_iterations']} iterations in {out['bisection_wall_s']} s "
+          f"(the whole process {out['bisection_process_s']} s)")
     if not args.no_rotorpy:
         print(f"RotorPy Multirotor + SE3Control, 1 kHz, {args.rotorpy_seconds:g} s simulated ...", flush=True)
         rp = bench_rotorpy(args.rotorpy_seconds)
@@ -173,7 +222,9 @@ def main(argv: list[str] | None = None) -> int:
         else:
             out.update(rp)
             out["physics_vs_rotorpy"] = round(float(out["physics_rtf"]) / rp["rotorpy_rtf"], 1)
-            print(f"  {rp['rotorpy_rtf']}x real time; ours is {out['physics_vs_rotorpy']}x faster")
+            out["sitl_vs_rotorpy"] = round(float(out["sitl_rtf"]) / rp["rotorpy_rtf"], 1)
+            print(f"  {rp['rotorpy_rtf']}x real time; our physics is {out['physics_vs_rotorpy']}x faster, "
+                  f"our whole simulator (autopilot, MAVLink, telemetry) {out['sitl_vs_rotorpy']}x")
     if args.json:
         print(json.dumps(out))
     return 0

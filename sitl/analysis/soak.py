@@ -73,7 +73,7 @@ def soak(sim_seconds: float, mission_path: str, sample_every_s: float = 60.0) ->
     rep = SoakReport()
     t0_wall = time.monotonic()
     t0_sim = sim.t_us
-    next_sample = sim.t_us
+    next_sample = sim.t_us + int(sample_every_s * 1e6)  # the first minute warms up the caches
     last_wall, last_steps = time.monotonic(), 0
     steps = 0
 

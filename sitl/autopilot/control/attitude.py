@@ -158,6 +158,15 @@ def mix(collective_n: float, torque_frd_nm: Vec3, model: ControlModel,
     t_min = t_max * spin_min * spin_min
     inv = model.alloc_inv
     tx, ty, tz = torque_frd_nm
+    (a0, a1, a2, a3), (b0, b1, b2, b3), (c0, c1, c2, c3), (d0, d1, d2, d3) = inv
+    t1 = a0 * collective_n + a1 * tx + a2 * ty + a3 * tz
+    t2 = b0 * collective_n + b1 * tx + b2 * ty + b3 * tz
+    t3 = c0 * collective_n + c1 * tx + c2 * ty + c3 * tz
+    t4 = d0 * collective_n + d1 * tx + d2 * ty + d3 * tz
+    if t_min <= t1 <= t_max and t_min <= t2 <= t_max and t_min <= t3 <= t_max and t_min <= t4 <= t_max:
+        # The usual case, nothing saturates: the exact inverse, thrust ∝ throttle².
+        k = 1.0 / t_max
+        return (math.sqrt(t1 * k), math.sqrt(t2 * k), math.sqrt(t3 * k), math.sqrt(t4 * k)), False
 
     def diff(sx: float, sy: float, sz: float) -> list[float]:
         return [row[1] * sx + row[2] * sy + row[3] * sz for row in inv]
