@@ -29,7 +29,7 @@ from pathlib import Path
 from sitl.analysis.bisection import RULES, bisect
 from sitl.analysis.link_study import FUNCTIONS, MODEL_CODES, LaunchProbe, default_rule
 from sitl.analysis.reproduction import load_printed
-from sitl.mavlink.client import ClientError, VehicleClient, spawn_simulator
+from sitl.mavlink.client import ClientError, add_link_arguments, vehicle_session
 
 PRINTED = Path(__file__).resolve().parent.parent / "tests" / "data" / "thesis_tables.json"
 TABLES = {"velocity": "table4_velocity_bisection", "acceleration": "table8_acceleration_bisection"}
@@ -58,10 +58,7 @@ def compare_with_study(function: str, rule: str, lower: float, upper: float, tol
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    where = ap.add_mutually_exclusive_group()
-    where.add_argument("--spawn", action="store_true", help="start a simulator on a free port (default)")
-    where.add_argument("--connect", metavar="URL", help="use a running simulator (pymavlink URL, e.g. "
-                                                        "udpin:127.0.0.1:14550); it must be able to hover50")
+    add_link_arguments(ap)
     ap.add_argument("--function", choices=FUNCTIONS, default="velocity")
     ap.add_argument("--rule", choices=RULES, default=None, help="default: thesis for velocity and "
                                                                  "acceleration, standard otherwise")
@@ -73,7 +70,6 @@ def main(argv: list[str] | None = None) -> int:
                     help="recoil model (default: thesis for velocity, acceleration, min-velocity)")
     ap.add_argument("--recoil-fraction", type=float, default=0.0, help="momentum model override (0: vehicle's)")
     ap.add_argument("--window", type=float, default=0.0, help="thesis model open-loop window, s (0: vehicle's)")
-    ap.add_argument("--speedup", default="max", help="for --spawn: the simulator's speed (default max)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on the last line")
     ap.add_argument("--plot", type=Path, default=None, metavar="DIR", help="write the study's Figs. 3-6 as PNG")
     args = ap.parse_args(argv)
@@ -93,32 +89,22 @@ def main(argv: list[str] | None = None) -> int:
             print("--plot needs matplotlib: pip install -e '.[plot]'", file=sys.stderr)
             return 2
 
+    def progress(it):
+        print(f"\r  iteration {it.iteration:2d}: v_r = {it.midpoint:.5f} m/s, f = {_fmt(it.value)}  ",
+              end="", file=sys.stderr, flush=True)
+
     t0 = time.monotonic()
-    spawned = None
     try:
-        if args.connect:
-            client = VehicleClient(args.connect)
-        else:
-            spawned = spawn_simulator(["--scenario", "hover50"], speedup=args.speedup)
-            client = VehicleClient(spawned.url)
-        client.wait_heartbeat(20.0)
-        probe = LaunchProbe(client, args.function, model, args.target or 0.0,
-                            recoil_fraction=args.recoil_fraction, window_s=args.window)
-
-        def progress(it):
-            print(f"\r  iteration {it.iteration:2d}: v_r = {it.midpoint:.5f} m/s, f = {_fmt(it.value)}  ",
-                  end="", file=sys.stderr, flush=True)
-
-        print(f"bisection of '{args.function}' through MAVLink ({model} model), rule '{rule}', "
-              f"[{args.lower:g}, {args.upper:g}], tolerance {args.tol:g}")
-        result = bisect(probe, args.lower, args.upper, args.tol, rule, progress=progress)
-        print(file=sys.stderr)
+        with vehicle_session(args.connect, ["--scenario", "hover50"], args.speedup) as client:
+            probe = LaunchProbe(client, args.function, model, args.target or 0.0,
+                                recoil_fraction=args.recoil_fraction, window_s=args.window)
+            print(f"bisection of '{args.function}' through MAVLink ({model} model), rule '{rule}', "
+                  f"[{args.lower:g}, {args.upper:g}], tolerance {args.tol:g}")
+            result = bisect(probe, args.lower, args.upper, args.tol, rule, progress=progress)
+            print(file=sys.stderr)
     except ClientError as exc:
         print(f"bisect_velocity: {exc}", file=sys.stderr)
         return 1
-    finally:
-        if spawned is not None:
-            spawned.stop()
     wall_s = time.monotonic() - t0
 
     print(f"{'it':>3} {'v_r (m/s)':>11} {'f':>11} {'lower':>11} {'upper':>11} {'width':>9} "

@@ -15,16 +15,13 @@ import sys
 from pathlib import Path
 
 from sitl.analysis.telemetry_logger import TelemetryLogger
-from sitl.mavlink.client import ClientError, VehicleClient, spawn_simulator
+from sitl.mavlink.client import ClientError, add_link_arguments, vehicle_session
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    where = ap.add_mutually_exclusive_group()
-    where.add_argument("--spawn", action="store_true", help="start a simulator on a free port (default)")
-    where.add_argument("--connect", metavar="URL", help="a running simulator (pymavlink URL)")
+    add_link_arguments(ap, default_speedup="1")
     ap.add_argument("--scenario", choices=("ground", "hover50"), default="hover50", help="for --spawn")
-    ap.add_argument("--speedup", default="1", help="for --spawn (default 1)")
     ap.add_argument("--launch", type=float, default=None, metavar="V", help="launch at V m/s once connected")
     ap.add_argument("--launch-model", choices=("vehicle", "thesis", "momentum"), default="vehicle",
                     help="recoil model for --launch (default: the vehicle's)")
@@ -36,27 +33,17 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--duration must be positive")
     stop = {"now": False}
     signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
-    spawned = None
     try:
-        if args.connect:
-            client = VehicleClient(args.connect)
-        else:
-            spawned = spawn_simulator(["--scenario", args.scenario], speedup=args.speedup)
-            client = VehicleClient(spawned.url)
-        client.wait_heartbeat(20.0)
-        logger = TelemetryLogger(client, args.out, args.tlog or args.out / "flight.tlog")
-        if args.launch is not None:
-            code = {"vehicle": 0, "thesis": 1, "momentum": 2}[args.launch_model]
-            print(f"launch at {args.launch:g} m/s: MAV_RESULT {client.launch(args.launch, code)}")
-        interactive = sys.stdout.isatty()
-        summary = logger.run(args.duration, (lambda s: print("\r" + s, end="", flush=True)) if interactive
-                             else None, lambda: stop["now"])
+        with vehicle_session(args.connect, ["--scenario", args.scenario], args.speedup) as client:
+            logger = TelemetryLogger(client, args.out, args.tlog or args.out / "flight.tlog")
+            if args.launch is not None:
+                code = {"vehicle": 0, "thesis": 1, "momentum": 2}[args.launch_model]
+                print(f"launch at {args.launch:g} m/s: MAV_RESULT {client.launch(args.launch, code)}")
+            status = (lambda s: print("\r" + s, end="", flush=True)) if sys.stdout.isatty() else None
+            summary = logger.run(args.duration, status, lambda: stop["now"])
     except ClientError as exc:
         print(f"log_telemetry: {exc}", file=sys.stderr)
         return 1
-    finally:
-        if spawned is not None:
-            spawned.stop()
     print()
     span = "" if summary.first_s is None else f", {summary.last_s - summary.first_s:.1f} s of vehicle time"
     print(f"{summary.messages} messages in {summary.wall_s:.1f} s{span}; files in {args.out}:")

@@ -19,17 +19,14 @@ from pathlib import Path
 
 from sitl.analysis.mission_runner import run_mission
 from sitl.autopilot.mission_io import MissionFileError, load_mission_file
-from sitl.mavlink.client import ClientError, VehicleClient, spawn_simulator
+from sitl.mavlink.client import ClientError, add_link_arguments, vehicle_session
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("mission", type=Path, help=".waypoints (QGC WPL 110) or .plan file")
-    where = ap.add_mutually_exclusive_group()
-    where.add_argument("--spawn", action="store_true", help="start a simulator on a free port (default)")
-    where.add_argument("--connect", metavar="URL", help="a running simulator (pymavlink URL)")
+    add_link_arguments(ap)
     ap.add_argument("--vehicle", default=None, help="for --spawn: the vehicle file")
-    ap.add_argument("--speedup", default="max", help="for --spawn: the simulator's speed (default max)")
     ap.add_argument("--timeout", type=float, default=300.0, help="wall seconds to wait (default 300)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on the last line")
     args = ap.parse_args(argv)
@@ -38,22 +35,13 @@ def main(argv: list[str] | None = None) -> int:
     except MissionFileError as exc:
         print(f"run_mission: {exc}", file=sys.stderr)
         return 2
-    spawned = None
+    extra = ["--vehicle", args.vehicle] if args.vehicle else []
     try:
-        if args.connect:
-            client = VehicleClient(args.connect)
-        else:
-            extra = ["--vehicle", args.vehicle] if args.vehicle else []
-            spawned = spawn_simulator(extra, speedup=args.speedup)
-            client = VehicleClient(spawned.url)
-        client.wait_heartbeat(20.0)
-        report = run_mission(client, str(args.mission), args.timeout, say=lambda s: print(s, flush=True))
+        with vehicle_session(args.connect, extra, args.speedup) as client:
+            report = run_mission(client, str(args.mission), args.timeout, say=lambda s: print(s, flush=True))
     except ClientError as exc:
         print(f"run_mission: {exc}", file=sys.stderr)
         return 1
-    finally:
-        if spawned is not None:
-            spawned.stop()
     d = report.landed_distance_from_home_m
     print(f"{'completed' if report.completed else 'FAILED'}: {report.reason}; items reached "
           f"{report.items_reached}; landed {d:.2f} m from home; {report.sim_s:.1f} s simulated in "

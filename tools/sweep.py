@@ -16,7 +16,7 @@ import time
 
 from sitl import thesis
 from sitl.analysis.sweep import QUANTITIES, run_sweep
-from sitl.mavlink.client import ClientError, VehicleClient, spawn_simulator
+from sitl.mavlink.client import ClientError, add_link_arguments, vehicle_session
 
 CLOSED_FORM = {
     "displacement_m": ("Table 5", thesis.table_displacement),
@@ -28,14 +28,11 @@ CLOSED_FORM = {
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    where = ap.add_mutually_exclusive_group()
-    where.add_argument("--spawn", action="store_true", help="start a simulator on a free port (default)")
-    where.add_argument("--connect", metavar="URL", help="a running simulator (pymavlink URL)")
+    add_link_arguments(ap)
     ap.add_argument("--model", choices=("thesis", "momentum"), default="thesis")
     ap.add_argument("--window", type=float, default=0.0, help="thesis model open-loop window, s (0: vehicle's)")
     ap.add_argument("--seconds", type=int, default=10, help="how long after each launch (default 10)")
     ap.add_argument("--velocities", default="55:60:0.5", help="FROM:TO:STEP in m/s (default 55:60:0.5)")
-    ap.add_argument("--speedup", default="max", help="for --spawn (default max)")
     ap.add_argument("--json", action="store_true", help="print one JSON object on the last line")
     args = ap.parse_args(argv)
     try:
@@ -48,21 +45,12 @@ def main(argv: list[str] | None = None) -> int:
         ap.error("--seconds must be 1..120")
     velocities = [round(lo + i * step, 6) for i in range(int(round((hi - lo) / step)) + 1)]
     t0 = time.monotonic()
-    spawned = None
     try:
-        if args.connect:
-            client = VehicleClient(args.connect)
-        else:
-            spawned = spawn_simulator(["--scenario", "hover50"], speedup=args.speedup)
-            client = VehicleClient(spawned.url)
-        client.wait_heartbeat(20.0)
-        res = run_sweep(client, velocities, args.model, args.seconds, args.window)
+        with vehicle_session(args.connect, ["--scenario", "hover50"], args.speedup) as client:
+            res = run_sweep(client, velocities, args.model, args.seconds, args.window)
     except ClientError as exc:
         print(f"sweep: {exc}", file=sys.stderr)
         return 1
-    finally:
-        if spawned is not None:
-            spawned.stop()
     print(f"launches from hover50, {args.model} model; each cell: simulator (study's closed form)")
     for q in QUANTITIES:
         name, fn = CLOSED_FORM[q]

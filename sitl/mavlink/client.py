@@ -8,13 +8,15 @@ it afterwards.  Everything that waits has a timeout; nothing waits forever.
 
 from __future__ import annotations
 
+import argparse
 import os
 import socket
 import subprocess
 import sys
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
-from typing import Any, Callable, Iterable
+from typing import Any, Callable, Iterable, Iterator
 
 os.environ.setdefault("MAVLINK20", "1")  # before pymavlink.mavutil is imported
 
@@ -70,6 +72,38 @@ def spawn_simulator(extra_args: Iterable[str] = (), port: int | None = None,
     proc = subprocess.Popen(args, stdout=out, stderr=subprocess.PIPE if quiet else None,
                             text=capture or None)
     return Spawned(proc, port, f"udpin:127.0.0.1:{port}")
+
+
+def add_link_arguments(ap: argparse.ArgumentParser, default_speedup: str = "max") -> None:
+    """The tools' common options: ``--spawn`` (the default) or ``--connect URL``, ``--speedup``."""
+    where = ap.add_mutually_exclusive_group()
+    where.add_argument("--spawn", action="store_true", help="start a simulator on a free port (default)")
+    where.add_argument("--connect", metavar="URL", help="use a running simulator (a pymavlink URL, e.g. "
+                                                        "udpin:127.0.0.1:14550)")
+    ap.add_argument("--speedup", default=default_speedup,
+                    help=f"for --spawn: the simulator's speed-up or 'max' (default {default_speedup})")
+
+
+@contextmanager
+def vehicle_session(connect: str | None, spawn_args: Iterable[str] = (), speedup: str = "max",
+                    heartbeat_timeout_s: float = 20.0) -> Iterator["VehicleClient"]:
+    """A connected client: to ``connect``, or to a simulator started for the purpose and
+    stopped afterwards.  Raises :class:`ClientError` when no heartbeat comes."""
+    spawned = None
+    client = None
+    try:
+        if connect:
+            client = VehicleClient(connect)
+        else:
+            spawned = spawn_simulator(spawn_args, speedup=speedup)
+            client = VehicleClient(spawned.url)
+        client.wait_heartbeat(heartbeat_timeout_s)
+        yield client
+    finally:
+        if client is not None:
+            client.close()
+        if spawned is not None:
+            spawned.stop()
 
 
 class VehicleClient:
