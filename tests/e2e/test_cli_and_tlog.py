@@ -78,3 +78,20 @@ def test_tlog_records_both_directions_and_parses_back(tmp_path):
         dump = subprocess.run(["mavlogdump.py", "--types", "COMMAND_ACK", str(tlog)], capture_output=True,
                               text=True, timeout=60)
     assert "COMMAND_ACK" in dump.stdout and "31010" in dump.stdout
+
+
+def test_instance_offsets_ports_and_system_id():
+    # --instance 2: default outputs 14570 and 14560, system id 3.
+    from sitl.mavlink.client import VehicleClient, spawn_simulator  # noqa: F401
+    client = VehicleClient("udpin:127.0.0.1:14570", target_system=3)
+    proc = subprocess.Popen([sys.executable, "-m", "sitl", "--instance", "2", "--speedup", "max",
+                             "--duration", "30"], stdout=subprocess.PIPE, text=True)
+    try:
+        hb = client.wait_heartbeat(20.0)
+        assert hb.get_srcSystem() == 3
+        assert client.command(MAV.MAV_CMD_GET_MESSAGE_INTERVAL, 30) == MAV.MAV_RESULT_ACCEPTED
+    finally:
+        client.close()
+        proc.terminate()
+        out = proc.communicate(timeout=10)[0]
+    assert "udp:127.0.0.1:14570 and udp:127.0.0.1:14560" in out and "system 3" in out

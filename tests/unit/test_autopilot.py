@@ -294,3 +294,33 @@ def test_vehicle_param_overrides_apply_and_bad_ones_fail(default_vehicle):
     assert sim.autopilot.params.get("WPNAV_SPEED") == 800
     with pytest.raises(ParamError, match="NOPE"):
         Simulation(default_vehicle, param_overrides={"NOPE": 1})
+
+
+def test_rtl_climbs_to_rtl_alt_before_returning(default_vehicle):
+    sim = Simulation(default_vehicle)
+    ap = sim.autopilot
+    ap.set_mode(ModeId.GUIDED)
+    ap.arm()
+    ap.takeoff(5.0)
+    sim.run_until(lambda s: abs(s.state.altitude_m - 5.0) < 0.2, 30.0)
+    ap.goto((30.0, 0.0, -5.0))
+    sim.run_until(lambda s: s.autopilot.distance_to((30.0, 0.0, -5.0)) < 0.3, 60.0)
+    assert ap.set_mode(ModeId.RTL).ok
+    # It climbs to RTL_ALT (15 m) over the spot before heading home.
+    sim.run_until(lambda s: s.state.altitude_m > 14.5, 30.0)
+    assert sim.state.pos_ned_m[0] > 29.0
+    assert sim.run_until(lambda s: not s.autopilot.armed, 200.0)
+    assert math.hypot(*sim.state.pos_ned_m[:2]) < 1.0
+
+
+def test_a_mission_without_a_home_slot_flies_its_first_item(default_vehicle):
+    """MAVSDK's Mission plugin: seq 0 is a real item (frame 3), not home."""
+    sim = Simulation(default_vehicle)
+    ap = sim.autopilot
+    g = ap.local.ned_to_geodetic((15.0, 0.0, 0.0))
+    items = [MissionItem(0, 3, 22, z=20.0), MissionItem(1, 3, 16, x=g.lat_deg, y=g.lon_deg, z=20.0),
+             MissionItem(2, 2, 21)]
+    done, events = _fly_mission(sim, items)
+    reached = [e.seq for e in events if isinstance(e, MissionReached)]
+    assert done and reached[:2] == [0, 1]
+    assert sim.state.pos_ned_m[0] == pytest.approx(15.0, abs=2.5)  # WPNAV_RADIUS 2 m, then it stops

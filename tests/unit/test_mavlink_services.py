@@ -351,3 +351,23 @@ def test_signing_rejects_unsigned_and_wrong_keys_and_replays():
     # The trusted output accepts unsigned traffic (for MAVSDK, which cannot sign).
     h.send(h.command(MAV.MAV_CMD_DO_SET_MODE, 1, 5), link=1)
     assert h.of(h.take(1), "COMMAND_ACK")[0].result == MAV.MAV_RESULT_ACCEPTED
+
+
+def test_manual_control_drives_loiter():
+    h = Harness("hover50")
+    h.send(h.command(MAV.MAV_CMD_DO_SET_MODE, 1, 5))  # LOITER
+    for _ in range(100):  # full forward stick for 3 s, resent as a radio would
+        h.send(MAV.MAVLink_manual_control_message(1, 1000, 0, 500, 0, 0))
+        h.advance(0.03)
+    assert h.sim.state.vel_ned_mps[0] > 5.0  # flying north (heading 0) at up to LOIT_SPEED
+    h.advance(8.0)  # sticks time out → neutral → it brakes and holds
+    assert abs(h.sim.state.vel_ned_mps[0]) < 0.3
+
+
+def test_request_data_stream_sets_the_group_rates():
+    h = Harness()
+    h.send(MAV.MAVLink_request_data_stream_message(1, 1, MAV.MAV_DATA_STREAM_ALL, 4, 1))
+    h.take()
+    h.advance(2.0, flush_every_s=0.005)
+    msgs = h.take()
+    assert 7 <= len(h.of(msgs, "ATTITUDE")) <= 9 and 7 <= len(h.of(msgs, "SYS_STATUS")) <= 9

@@ -150,3 +150,37 @@ def test_nan_throttle_is_treated_as_zero(default_vehicle):
     model = QuadModel.create(default_vehicle, True)
     r = step(VehicleState(pos_ned_m=(0, 0, -10.0)), (float("nan"),) * 4, 0.001, model)
     assert r.status is StepStatus.OK and r.state.rotor_radps == (0.0, 0.0, 0.0, 0.0)
+
+
+def test_quadratic_drag_gives_terminal_velocity_and_wind_carries_the_vehicle(default_vehicle):
+    from dataclasses import replace
+    from sitl.physics.params import AeroParams
+    c = 0.5  # N/(m/s)², on the body z axis
+    v = replace(default_vehicle, aero=AeroParams(quadratic_drag_frd_n_per_mps2=(0.0, 0.0, c)))
+    sim = Simulation(v, autopilot=False, initial_state=VehicleState(pos_ned_m=(0.0, 0.0, -2000.0)))
+    sim.run_for(20.0)
+    assert sim.state.vel_ned_mps[2] == pytest.approx(math.sqrt(5.0 * G / c), rel=1e-3)
+    # Linear drag and a 5 m/s east wind: a level vehicle on hover thrust drifts to the wind's speed.
+    w = replace(default_vehicle, aero=AeroParams(linear_drag_frd_n_per_mps=(2.0, 2.0, 2.0),
+                                                 wind_ned_mps=(0.0, 5.0, 0.0)))
+    m = QuadModel.create(w, True)
+    sim = Simulation(w, autopilot=False, initial_state=VehicleState(pos_ned_m=(0.0, 0.0, -500.0),
+                                                                    rotor_radps=m.hover_rotor_speeds()))
+    sim.set_throttle(m.hover_throttles())
+    sim.run_for(30.0)  # time constant m/c = 2.5 s
+    assert sim.state.vel_ned_mps[1] == pytest.approx(5.0, rel=1e-3)
+    assert abs(sim.state.vel_ned_mps[2]) < 1e-6
+
+
+def test_clocks_map_simulated_time_to_the_wall_and_the_link():
+    from sitl.runtime.clock import AsFastAsPossibleClock, ManualClock, RealTimeClock, make_clock
+    assert RealTimeClock(10.0).link_us(5_000_000) == 500_000  # timeouts scale with the speed-up
+    assert ManualClock().link_us(123) == 123
+    assert AsFastAsPossibleClock().delay_s(10**12) == 0.0
+    m = ManualClock()
+    assert m.advance(2500) == 2500 and m.delay_s(10**9) == 0.0
+    with pytest.raises(ValueError):
+        m.advance(-1)
+    assert make_clock("max").speedup is None and make_clock(4).speedup == 4.0
+    with pytest.raises(ValueError):
+        RealTimeClock(0.0)
