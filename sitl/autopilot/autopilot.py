@@ -276,7 +276,7 @@ class Autopilot:
             return Outcome(Result.FAILED, f"Mode change to {mid.name} failed: {problem}")
         self.mode = new
         if mid is not ModeId.AUTO and self.mission.started:
-            self.mission._phase = "start"  # resume the current item when AUTO returns
+            self.mission.restart_current()  # AUTO resumes the current item from where it is then
         return ACCEPTED
 
     def begin_takeoff(self) -> None:

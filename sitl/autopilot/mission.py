@@ -159,6 +159,10 @@ class MissionExecutor:
         self._phase = "start"
         return True
 
+    def restart_current(self) -> None:
+        """Begin the current item afresh next time (after leaving AUTO)."""
+        self._phase = "start"
+
     @property
     def landing(self) -> bool:
         """True while the current item is landing (NAV_LAND, or RTL's descent)."""

@@ -15,7 +15,7 @@ whose output is the acceleration the attitude controller must produce.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 from sitl.autopilot.control.pid import PID, sqrt_controller
 from sitl.autopilot.params import ParamDef, ParamStore
@@ -39,7 +39,7 @@ PARAMS = (
 )
 
 
-@dataclass
+@dataclass(slots=True)
 class NavTarget:
     """What the position controller should do this tick (see the module docstring)."""
 
@@ -55,7 +55,6 @@ class NavTarget:
     speed_h_mps: float | None = None
     speed_up_mps: float | None = None
     speed_dn_mps: float | None = None
-    extras: dict = field(default_factory=dict)
 
 
 class PositionController:

@@ -1,0 +1,75 @@
+"""Interoperability with MAVSDK (the C++ core through the PyPI ``mavsdk`` 4.x binding).
+
+MAVSDK decides "not PX4" means ArduPilot and then needs: MISSION_INT in
+AUTOPILOT_VERSION, SYS_STATUS health bits, HOME_POSITION, EXTENDED_SYS_STATE,
+GUIDED (decoded as OFFBOARD) for takeoff, and a seq 0 that is flown (its Mission
+plugin never sends a home item).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import pytest
+
+mavsdk = pytest.importorskip("mavsdk")
+
+from mavsdk import ComponentType, Configuration, Mavsdk  # noqa: E402
+from mavsdk.plugins.action import Action  # noqa: E402
+from mavsdk.plugins.mission import Mission, MissionItem, MissionPlan  # noqa: E402
+from mavsdk.plugins.param import Param  # noqa: E402
+from mavsdk.plugins.telemetry import Telemetry  # noqa: E402
+
+from sitl.mavlink.client import free_udp_port, spawn_simulator  # noqa: E402
+
+pytestmark = pytest.mark.e2e
+
+
+def _wait(pred, timeout_s):
+    end = time.monotonic() + timeout_s
+    while time.monotonic() < end:
+        if pred():
+            return True
+        time.sleep(0.1)
+    return False
+
+
+def test_mavsdk_health_arm_takeoff_mission_params():
+    port = free_udp_port()
+    sp = spawn_simulator(["--scenario", "ground"], port=port, speedup="4")
+    m = Mavsdk(Configuration.create_with_component_type(ComponentType.GROUND_STATION))
+    try:
+        m.add_any_connection(f"udpin://127.0.0.1:{port}")
+        system = m.first_autopilot(15.0)
+        assert system is not None
+        tel, act, mis, par = Telemetry(system), Action(system), Mission(system), Param(system)
+        assert _wait(lambda: tel.health().is_global_position_ok and tel.health().is_home_position_ok
+                     and tel.health().is_armable, 10.0)
+        assert par.get_param_float("ANGLE_MAX") == 3000.0
+        par.set_param_float("WPNAV_SPEED", 800.0)
+        assert par.get_param_float("WPNAV_SPEED") == 800.0
+
+        home = tel.home()
+        north = 20.0 / 111_200.0  # degrees of latitude for ~20 m
+        items = [MissionItem(latitude_deg=home.latitude_deg + north, longitude_deg=home.longitude_deg,
+                             relative_altitude_m=15.0, speed_m_s=5.0, is_fly_through=False,
+                             acceptance_radius_m=1.0, loiter_time_s=0.0, yaw_deg=math.nan),
+                 MissionItem(latitude_deg=home.latitude_deg, longitude_deg=home.longitude_deg,
+                             relative_altitude_m=15.0, speed_m_s=5.0, is_fly_through=False,
+                             acceptance_radius_m=1.0, loiter_time_s=0.0, yaw_deg=math.nan)]
+        mis.upload_mission(MissionPlan(items))
+        act.set_takeoff_altitude(10.0)
+        act.arm()
+        act.takeoff()
+        assert _wait(lambda: tel.in_air() and tel.position().relative_altitude_m > 9.0, 20.0)
+        mis.start_mission()
+        assert _wait(lambda: mis.is_mission_finished(), 60.0)
+        # Its first item was flown (no home slot in MAVSDK missions): we are back over home.
+        pos = tel.position()
+        assert abs(pos.latitude_deg - home.latitude_deg) < 2e-5
+        act.land()
+        assert _wait(lambda: not tel.in_air(), 60.0)
+    finally:
+        del m
+        sp.stop()
