@@ -89,6 +89,13 @@ class Runner:
                 self._io()
                 self._wait(STOPPED_POLL_S)
                 continue
+            if fast:
+                # As fast as possible: the links, then a batch of steps.
+                self._io()
+                batch = every if end_us is None else max(1, min(every, (end_us - sim.t_us) // sim.dt_us))
+                sim.step(batch)
+                n += batch
+                continue
             if n % every == 0:
                 self._io()
             if not fast:

@@ -60,6 +60,8 @@ class EventService:
         self.launches = 0
 
     def tick(self, ctx: Context) -> list[Out]:
+        if not ctx.sim.events:
+            return []
         out: list[Out] = []
         for ev in ctx.sim.drain_events():
             if isinstance(ev, StatusText):
