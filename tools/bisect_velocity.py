@@ -27,7 +27,7 @@ import time
 from pathlib import Path
 
 from sitl.analysis.bisection import RULES, bisect
-from sitl.analysis.link_study import FUNCTIONS, MODEL_CODES, LaunchProbe, default_rule
+from sitl.analysis.link_study import FUNCTIONS, LaunchProbe, default_rule
 from sitl.analysis.reproduction import load_printed
 from sitl.mavlink.client import ClientError, add_link_arguments, vehicle_session
 

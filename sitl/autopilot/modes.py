@@ -39,8 +39,6 @@ class ModeId(enum.IntEnum):
 
 #: Modes that may be armed in (ArduCopter refuses AUTO, RTL and LAND).
 ARMABLE = {ModeId.STABILIZE, ModeId.ALT_HOLD, ModeId.GUIDED, ModeId.LOITER, ModeId.POSHOLD, ModeId.BRAKE}
-#: Modes that need a position estimate (all of ours have one; kept for clarity).
-NEEDS_POSITION = {ModeId.AUTO, ModeId.GUIDED, ModeId.LOITER, ModeId.RTL, ModeId.POSHOLD, ModeId.BRAKE}
 
 PARAMS = (
     ParamDef("RTL_ALT", 1500, 200, 300000, "cm", "RTL climbs to at least this height above home"),

@@ -43,15 +43,6 @@ Quat = tuple[float, float, float, float]
 Q_IDENTITY: Quat = (1.0, 0.0, 0.0, 0.0)
 
 
-def quat_normalize(q: Sequence[float]) -> Quat:
-    """Return ``q`` scaled to unit norm (``(w, x, y, z)``)."""
-    w, x, y, z = q
-    n = math.sqrt(w * w + x * x + y * y + z * z)
-    if n == 0.0 or not math.isfinite(n):
-        raise ValueError(f"cannot normalise quaternion {tuple(q)!r}")
-    return (w / n, x / n, y / n, z / n)
-
-
 def quat_multiply(a: Sequence[float], b: Sequence[float]) -> Quat:
     """Hamilton product ``a ⊗ b`` (both ``(w, x, y, z)``)."""
     aw, ax, ay, az = a
@@ -137,31 +128,11 @@ def cross(a: Sequence[float], b: Sequence[float]) -> Vec3:
     )
 
 
-def wrap_pi(angle_rad: float) -> float:
-    """Wrap an angle to (-π, π]."""
-    a = math.fmod(angle_rad + math.pi, 2.0 * math.pi)
-    if a <= 0.0:
-        a += 2.0 * math.pi
-    return a - math.pi
-
-
-# --- the study's frames (see the module docstring) ----------------------------
-
 def ned_to_study(v_ned: Sequence[float]) -> Vec3:
     """A world vector in NED to the study's x-forward, y-left, z-up frame."""
     return (v_ned[0], -v_ned[1], -v_ned[2])
 
 
-def study_to_ned(v_study: Sequence[float]) -> Vec3:
-    """A vector in the study's z-up frame to NED (the map is its own inverse)."""
-    return (v_study[0], -v_study[1], -v_study[2])
-
-
 def euler_to_study(euler_frd_rad: Sequence[float]) -> Vec3:
     """Our (roll, pitch, yaw) to the study's (φ, θ, ψ)."""
     return (euler_frd_rad[0], -euler_frd_rad[1], -euler_frd_rad[2])
-
-
-def euler_from_study(euler_study_rad: Sequence[float]) -> Vec3:
-    """The study's (φ, θ, ψ) to our (roll, pitch, yaw) (the map is its own inverse)."""
-    return (euler_study_rad[0], -euler_study_rad[1], -euler_study_rad[2])

@@ -12,7 +12,7 @@ import hashlib
 import logging
 import struct
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 from sitl.mavlink.dialect import MAV, new_codec, reset_parser
 from sitl.mavlink.tlog import TlogWriter

@@ -20,7 +20,7 @@ import select
 from typing import Any, Callable
 
 from sitl.autopilot.events import Severity
-from sitl.mavlink.dialect import MAV, ROCKET_SYSID_OFFSET
+from sitl.mavlink.dialect import ROCKET_SYSID_OFFSET
 from sitl.mavlink.link import Link
 from sitl.mavlink.services.base import ALL, REPLY, Context, Inbound, Out, statustext
 from sitl.mavlink.services.command import CommandService
@@ -190,15 +190,3 @@ class MavlinkVehicle:
             else:
                 link, addr = o.to
                 link.send(o.msg, addr, ctx.link_us, o.sysid)
-
-    def broadcast(self, msg: Any) -> None:
-        """Send one message on every link (for the runner's own announcements)."""
-        self._send([Out(msg)], None, self.context())
-
-
-def make_statustext(text: str, severity: int = Severity.INFO) -> list[Any]:
-    """STATUSTEXT message(s) for the runner and the CLI."""
-    return statustext(severity, text)
-
-
-__all__ = ["MavlinkVehicle", "make_statustext", "MAV"]

@@ -82,7 +82,7 @@ def test_tlog_records_both_directions_and_parses_back(tmp_path):
 
 def test_instance_offsets_ports_and_system_id():
     # --instance 2: default outputs 14570 and 14560, system id 3.
-    from sitl.mavlink.client import VehicleClient, spawn_simulator  # noqa: F401
+    from sitl.mavlink.client import VehicleClient
     client = VehicleClient("udpin:127.0.0.1:14570", target_system=3)
     proc = subprocess.Popen([sys.executable, "-m", "sitl", "--instance", "2", "--speedup", "max",
                              "--duration", "30"], stdout=subprocess.PIPE, text=True)
