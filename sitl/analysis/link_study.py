@@ -30,7 +30,7 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-from sitl.core.frames import body_to_ned
+from sitl.core.frames import body_to_ned, quat_from_euler
 from sitl.mavlink.client import ClientError, VehicleClient
 from sitl.mavlink.dialect import MAV
 
@@ -127,7 +127,7 @@ class LaunchProbe:
         pos = got["LOCAL_POSITION_NED"]
         resp.velocity_along_mps = pos.vx * math.cos(yaw) + pos.vy * math.sin(yaw)
         imu = got["HIGHRES_IMU"]
-        q = _quat(att.roll, att.pitch, att.yaw)
+        q = quat_from_euler(att.roll, att.pitch, att.yaw)
         a = body_to_ned(q, (imu.xacc, imu.yacc, imu.zacc))
         # The accelerometer reads specific force: add gravity back for the acceleration.
         resp.accel_along_mps2 = a[0] * math.cos(yaw) + a[1] * math.sin(yaw)
@@ -171,11 +171,6 @@ class LaunchProbe:
         if self.function == "recoil-speed":
             return r.max_speed_1s_mps - self.target
         return r.report.get("LR_ALTLOSS", math.nan) - self.target
-
-
-def _quat(roll: float, pitch: float, yaw: float) -> tuple[float, float, float, float]:
-    from sitl.core.frames import quat_from_euler
-    return quat_from_euler(roll, pitch, yaw)
 
 
 def default_rule(function: str) -> str:

@@ -230,7 +230,7 @@ class MissionExecutor:
     def _begin(self, ap: "Autopilot", item: MissionItem) -> bool:
         """Start an item; True when it is complete at once (DO commands)."""
         cmd = item.command
-        if item.frame not in [f.value for f in SUPPORTED_FRAMES] and cmd in NAV_COMMANDS:
+        if item.frame not in SUPPORTED_FRAMES and cmd in NAV_COMMANDS:
             ap.status(f"Mission: item {item.seq}: frame {item.frame} not supported, skipped", 4)
             return True
         if cmd == Cmd.DO_CHANGE_SPEED:

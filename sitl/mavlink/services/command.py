@@ -213,7 +213,8 @@ class CommandService:
             down = ap.home_ned[2] - alt
         else:
             down = -(alt - ap.local.home.alt_m)
-        if int(r.p[1]) & 1 if math.isfinite(r.p[1]) else False:  # MAV_DO_REPOSITION_FLAGS_CHANGE_MODE
+        change_mode = math.isfinite(r.p[1]) and int(r.p[1]) & 1  # MAV_DO_REPOSITION_FLAGS_CHANGE_MODE
+        if change_mode:
             out = ap.set_mode(ModeId.GUIDED)
             if not out.ok:
                 return out, []

@@ -333,8 +333,7 @@ class TelemetryService:
                         cache[mid] = self.encode(mid, ctx) or []
                     due_msgs.extend(cache[mid])
                     # Keep the phase, but never queue a burst after a pause.
-                    s.next_us = max(s.next_us + s.interval_us, now - s.interval_us + 1) \
-                        if s.next_us else now + s.interval_us
+                    s.next_us += s.interval_us
                     if s.next_us <= now:
                         s.next_us = now + s.interval_us
                 soonest = s.next_us if soonest is None else min(soonest, s.next_us)
