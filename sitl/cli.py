@@ -222,6 +222,9 @@ def build_parser() -> argparse.ArgumentParser:
                         "one; repeatable)")
     p.add_argument("--seed", type=_seed, default=None, metavar="N",
                    help="seed of every random draw (turbulence, sensor noise; default: a fresh one, printed)")
+    p.add_argument("--backend", choices=("mavlink", "ardupilot-json"), default="mavlink",
+                   help="mavlink (default): our autopilot on MAVLink; ardupilot-json: physics for ArduPilot SITL "
+                        "(arducopter --model JSON:127.0.0.1), on UDP 9002 + 10·instance")
     p.add_argument("--duration", type=float, default=None, metavar="S",
                    help="stop after S simulated seconds (default: run until Ctrl-C)")
     p.add_argument("--verbose", "-v", action="store_true", help="log more")
@@ -333,6 +336,73 @@ def _build(index: int, args: argparse.Namespace, cfg: VehicleConfig, home: GeoPo
     return member
 
 
+def _ardupilot_json(args: argparse.Namespace, cfg: VehicleConfig, home: GeoPoint, yaw: float,
+                    defaults: list[Setting]) -> int:
+    """``--backend ardupilot-json``: our physics, launch and rocket under ArduPilot SITL's own autopilot."""
+    from sitl.backends.ardupilot_json import (
+        BASE_PORT,
+        PHYSICS_RATE_HZ,
+        JsonBackend,
+        serve,
+        wall_rate,
+    )
+    from sitl.backends.side_link import SideLink
+    from sitl.mavlink.dialect import ROCKET_SYSID_OFFSET
+    from sitl.runtime.clock import wall_monotonic_s
+
+    if args.count != 1:
+        print("sitl: --backend ardupilot-json runs one vehicle (start one per ArduPilot instance, "
+              "with --instance N)", file=sys.stderr)
+        return 2
+    try:
+        sim = Simulation(cfg.vehicle, scenario=args.scenario, home=home, home_yaw_deg=yaw, autopilot=False,
+                         seed=args.seed, physics_rate_hz=PHYSICS_RATE_HZ)
+    except ParamError as exc:
+        print(f"sitl: {cfg.source}: params: {exc}", file=sys.stderr)
+        return 2
+    # The simulator's own parameters (SIM_* wind, noise, faults) from --defaults and --param;
+    # ArduPilot's are ArduPilot's (its own --defaults / param file).
+    problems, _ = _apply_settings(sim, defaults, unknown_ok=True)
+    problems += _apply_settings(sim, args.param, unknown_ok=False)[0]
+    if problems:
+        print("sitl: bad parameters:\n" + "\n".join(f"  {p}" for p in problems), file=sys.stderr)
+        return 2
+    backend = JsonBackend(sim)
+    host, port = args.bind or "127.0.0.1", BASE_PORT + 10 * args.instance
+    side_out = (args.out or [("127.0.0.1", GCS_PORT + 10 * args.instance)])[0]
+    rocket_sysid = 1 + args.instance + ROCKET_SYSID_OFFSET
+    transport = UdpTransport(side_out, args.bind, name=f"udp:{side_out[0]}:{side_out[1]}")
+    try:
+        transport.open()
+    except OSError as exc:
+        print(f"sitl: cannot open the side link to udp:{side_out[0]}:{side_out[1]}: {exc}", file=sys.stderr)
+        return 2
+    side = SideLink(sim, Link(transport, rocket_sysid), rocket_sysid,
+                    on_text=lambda text: print(f"sitl: {sim.t_s:8.3f} s  {text}", flush=True))
+    stop = {"now": False}
+    signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
+    signal.signal(signal.SIGTERM, lambda *_: stop.update(now=True))
+    end_us = None if args.duration is None else int(args.duration * 1e6)
+    ch, pwm = sim.launcher.params.get_int("LNCH_SERVO_CH"), sim.launcher.params.get_int("LNCH_SERVO_PWM")
+    print(f"sitl: vehicle '{cfg.name}' as ArduPilot's JSON physics on udp:{host}:{port} (scenario {args.scenario}, "
+          f"launcher on SERVO{ch} >= {pwm} us); the launcher and rocket as system "
+          f"{rocket_sysid} to udp:{side_out[0]}:{side_out[1]}; seed {sim.seed}", flush=True)
+    print(f"sitl: now run  sim_vehicle.py -v ArduCopter -f JSON:{host} -I{args.instance} "
+          "--add-param-file=ardupilot/rocket_quad.parm", flush=True)
+    t0 = wall_monotonic_s()
+    try:
+        serve(backend, host, port, lambda: stop["now"] or (end_us is not None and sim.t_us >= end_us), side)
+    except OSError as exc:
+        print(f"sitl: cannot listen on udp:{host}:{port}: {exc}", file=sys.stderr)
+        return 2
+    finally:
+        side.link.close()
+    wall = wall_monotonic_s() - t0
+    print(f"sitl: {backend.frames} frames ({wall_rate(backend.frames, wall):.0f} per wall second), "
+          f"{backend.resends} resent, {backend.dropped} dropped; {sim.t_s:.1f} s simulated", flush=True)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
@@ -351,10 +421,13 @@ def main(argv: list[str] | None = None) -> int:
         print(f"sitl: {exc}", file=sys.stderr)
         return 2
     home, yaw = args.home or (DEFAULT_HOME, 0.0)
-    homes, problem = _homes(args, home, yaw)
     defaults, problems = _read_defaults(args.defaults)
     if problems:
-        problem = "bad parameter defaults:\n" + "\n".join(f"  {p}" for p in problems)
+        print("sitl: bad parameter defaults:\n" + "\n".join(f"  {p}" for p in problems), file=sys.stderr)
+        return 2
+    if args.backend == "ardupilot-json":
+        return _ardupilot_json(args, cfg, home, yaw, defaults)
+    homes, problem = _homes(args, home, yaw)
     if problem:
         print(f"sitl: {problem}", file=sys.stderr)
         return 2

@@ -316,6 +316,17 @@ class Simulation:
         self.events.append(LaunchEvent(report))
         return LaunchOutcome(True, None, report)
 
+    def fire_launcher(self, source: str) -> LaunchOutcome:
+        """The launcher's trigger (a servo output or relay) fired: the motor, or a launch at ``LNCH_VEL``.
+
+        A rocket with a motor is ignited (its speed is the tube's result); without one the
+        launch is impulsive at ``LNCH_VEL`` with the launcher's settings.
+        """
+        motor = self.vehicle.rocket.motor is not None
+        how = "the motor ignited" if motor else f"{self.launcher.velocity_mps:g} m/s"
+        self.events.status(f"Launcher fired from {source}: {how}")
+        return self.launch(0.0 if motor else self.launcher.velocity_mps)
+
     @property
     def open_loop(self) -> bool:
         """True while a launch holds the motors open-loop (the thesis model's window)."""
@@ -335,15 +346,17 @@ class Simulation:
             if not out.accepted:
                 ap.status(f"Mission: launch item {req.seq} refused, continuing", Severity.WARNING)
         if self.launcher.triggered(ap.outputs.servo_us, ap.outputs.relays):
-            self.events.status(f"Launcher fired from its output at {self.launcher.velocity_mps:g} m/s")
-            self.launch(self.launcher.velocity_mps)
-        # The battery at 100 Hz is plenty: its time constants are minutes.
+            self.fire_launcher("its output")
         if self.t_us >= self._next_battery_us:
-            dt_s = (self.t_us - self._last_battery_us) * 1e-6
-            power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
-            self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s, self.world.battery_scale)
-            self._last_battery_us = self.t_us
-            self._next_battery_us = self.t_us + BATTERY_PERIOD_US
+            self._battery_tick()
+
+    def _battery_tick(self) -> None:
+        """The battery at 100 Hz is plenty: its time constants are minutes."""
+        dt_s = (self.t_us - self._last_battery_us) * 1e-6
+        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
+        self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s, self.world.battery_scale)
+        self._last_battery_us = self.t_us
+        self._next_battery_us = self.t_us + BATTERY_PERIOD_US
 
     def step(self, n: int = 1) -> bool:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged."""
@@ -359,6 +372,8 @@ class Simulation:
             if has_ap and t_us >= self._next_control_us:
                 self._control_tick()
                 self._next_control_us += self.control_period_us
+            elif not has_ap and t_us >= self._next_battery_us:
+                self._battery_tick()  # with an autopilot, its tick does it
             hold = self._hold_throttle
             throttle = hold if hold is not None and t_us < self._hold_end_us else self.throttle
             if world.faulty:

@@ -1,0 +1,205 @@
+"""ArduPilot SITL's JSON physics backend: the real ArduCopter flies this simulator's vehicle.
+
+ArduPilot (``sim_vehicle.py -v ArduCopter -f JSON:127.0.0.1``, or ``arducopter --model
+JSON:127.0.0.1``) sends its servo outputs over UDP to port 9002 + 10·N and waits for the
+vehicle's state as JSON, in lockstep (``libraries/SITL/SIM_JSON.cpp``; the digest in the
+README's "Flying ArduPilot on this physics"):
+
+* a servo packet is ``<HHI16H`` (magic 18458) or ``<HHI32H`` (magic 29569): magic, frame
+  rate (Hz), frame count, PWM (µs) per channel; anything else is dropped and counted;
+* a packet with a new ``frame_count`` advances the simulation by 1/``frame_rate``
+  (clamped to 50..10000 Hz) and is answered with one JSON line; a repeated one (ArduPilot
+  resends after a second of silence) is answered again without stepping; nothing moves
+  without a packet, so ArduPilot's speed-up and pauses are ours;
+* the reply: ``timestamp`` (s, the sum of the frames' periods, exact), ``imu.gyro``
+  (rad/s, body), ``imu.accel_body`` (m/s², body FRD, the specific force: about
+  (0, 0, −9.81) at rest, 0 in free fall), ``position`` (m NED from home), ``velocity``
+  (m/s NED), ``quaternion`` (w, x, y, z, body → NED), ``velocity_wind`` (m/s NED) and
+  ``battery`` (V, A), framed ``"\\n{...}\\n"``.  The physics keeps its own fixed step
+  (:data:`PHYSICS_RATE_HZ`) and is advanced to the nearest step of the frame time (at most
+  half a step behind or ahead; the reply's timestamp is the frame's, exact).
+
+Motors: ArduCopter's quad X, SERVO1-4 = motor 1 front right (CCW), 2 rear left (CCW),
+3 front left (CW), 4 rear right (CW), onto our rotors by
+:data:`~sitl.autopilot.outputs.ARDUCOPTER_TO_ROTOR`; 1000 µs stopped, 2000 µs full.
+The launcher is wired to a servo output as under our own autopilot (``LNCH_SERVO_CH``, default
+SERVO9; ``LNCH_SERVO_PWM``, 1800 µs): crossing it upwards fires the vehicle's configured launch
+(:meth:`~sitl.runtime.simulation.Simulation.fire_launcher`: its motor, or ``LNCH_VEL`` with
+the launcher's recoil model).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import math
+import select
+import socket
+import struct
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Callable
+
+from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR
+from sitl.runtime.simulation import Simulation
+
+if TYPE_CHECKING:
+    from sitl.backends.side_link import SideLink
+
+log = logging.getLogger(__name__)
+
+MAGIC_16, MAGIC_32 = 18458, 29569
+PACKET_16 = struct.Struct("<HHI16H")
+PACKET_32 = struct.Struct("<HHI32H")
+BASE_PORT = 9002
+#: The physics rate under ArduPilot: its JSON frame rate starts at 1200 Hz, so a frame is one step
+#: there, and ArduCopter's 400 Hz loop three.
+PHYSICS_RATE_HZ = 1200.0
+FRAME_RATE_RANGE_HZ = (50.0, 10000.0)
+PWM_MIN, PWM_MAX = 1000.0, 2000.0
+
+
+@dataclass(frozen=True, slots=True)
+class ServoPacket:
+    """One servo packet from ArduPilot."""
+
+    frame_rate_hz: int
+    frame_count: int
+    pwm_us: tuple[int, ...]
+
+
+def parse_servo_packet(data: bytes) -> ServoPacket | str:
+    """The packet, or why it is not one (a reason for the log and the counters)."""
+    if len(data) == PACKET_16.size:
+        fields = PACKET_16.unpack(data)
+        magic = MAGIC_16
+    elif len(data) == PACKET_32.size:
+        fields = PACKET_32.unpack(data)
+        magic = MAGIC_32
+    else:
+        return f"{len(data)} bytes: not a servo packet (40 or 72 bytes)"
+    if fields[0] != magic:
+        return f"wrong magic {fields[0]} for a {len(data)}-byte packet (expected {magic})"
+    return ServoPacket(fields[1], fields[2], tuple(fields[3:]))
+
+
+def motor_throttles(pwm_us: tuple[int, ...]) -> tuple[float, float, float, float]:
+    """SERVO1-4 (ArduCopter's motors 1-4) → our four rotor throttles (0..1); 0 µs (unset) is off."""
+    out = [0.0, 0.0, 0.0, 0.0]
+    for n in range(4):
+        pwm = pwm_us[n] if n < len(pwm_us) else 0
+        out[ARDUCOPTER_TO_ROTOR[n]] = min(max((pwm - PWM_MIN) / (PWM_MAX - PWM_MIN), 0.0), 1.0)
+    return (out[0], out[1], out[2], out[3])
+
+
+class JsonBackend:
+    """The lockstep state machine: servo packets in, JSON states out (no sockets: see :func:`serve`)."""
+
+    def __init__(self, sim: Simulation) -> None:
+        if sim.autopilot is not None:
+            raise ValueError("the JSON backend drives a simulation without an autopilot of its own")
+        self.sim = sim
+        self.frame_count: int | None = None
+        self.t_frame_s = 0.0
+        # Frame time as start + k / rate while the rate holds: exact, no sum of rounded periods.
+        self._rate = 0.0
+        self._rate_t0 = 0.0
+        self._rate_k = 0
+        self._reply = b""
+        # The simulation's clock when frame time was 0 (a reset restarts frame time, not the physics clock).
+        self._base_us = sim.t_us
+        self.frames = self.resends = self.dropped = 0
+
+    def reset(self, scenario: str | None = None) -> None:
+        """Back to the scenario's start: ArduPilot sees the timestamp go back to 0 and follows."""
+        self.sim.reset(scenario)
+        self._base_us = self.sim.t_us
+        self.t_frame_s = 0.0
+        self._rate = 0.0
+
+    def handle(self, data: bytes) -> bytes | None:
+        """The reply to one datagram (None: not a servo packet; it is dropped)."""
+        pkt = parse_servo_packet(data)
+        if isinstance(pkt, str):
+            self.dropped += 1
+            log.debug("dropped: %s", pkt)
+            return None
+        if pkt.frame_count == self.frame_count:
+            self.resends += 1
+            return self._reply
+        if self.frame_count is not None and pkt.frame_count < self.frame_count:
+            log.info("ArduPilot restarted (frame %d after %d)", pkt.frame_count, self.frame_count)
+        self.frame_count = pkt.frame_count
+        self.frames += 1
+        rate = min(max(float(pkt.frame_rate_hz), FRAME_RATE_RANGE_HZ[0]), FRAME_RATE_RANGE_HZ[1])
+        if rate != self._rate:
+            self._rate, self._rate_t0, self._rate_k = rate, self.t_frame_s, 0
+        self._rate_k += 1
+        self.t_frame_s = self._rate_t0 + self._rate_k / rate
+        sim = self.sim
+        throttle = motor_throttles(pkt.pwm_us)
+        sim.set_throttle(throttle)
+        sim.armed = any(t > 0.0 for t in throttle)  # ArduPilot arms by spinning the motors
+        if sim.launcher.triggered(list(pkt.pwm_us), []):
+            sim.fire_launcher(f"SERVO{sim.launcher.params.get_int('LNCH_SERVO_CH')}")
+        target_us = self._base_us + int(round(self.t_frame_s * 1e6))
+        n = (target_us - sim.t_us + sim.dt_us // 2) // sim.dt_us
+        if n > 0:
+            sim.step(n)
+        self._reply = self.state_json()
+        return self._reply
+
+    def state_json(self) -> bytes:
+        """The JSON state ArduPilot reads (see the module docstring)."""
+        sim = self.sim
+        s = sim.state
+        b = sim.battery
+        doc: dict[str, Any] = {
+            "timestamp": self.t_frame_s,
+            "imu": {"gyro": list(s.omega_frd_radps), "accel_body": list(sim.specific_force_frd())},
+            "position": list(s.pos_ned_m),
+            "velocity": list(s.vel_ned_mps),
+            "quaternion": list(s.q_wxyz),
+            "velocity_wind": list(sim.world.wind_ned_mps),
+            "battery": {"voltage": b.voltage_v, "current": b.current_a},
+        }
+        return ("\n" + json.dumps(doc, separators=(",", ":")) + "\n").encode()
+
+
+def serve(backend: JsonBackend, host: str, port: int, stop: Callable[[], bool],
+          side: "SideLink | None" = None) -> None:
+    """Answer servo packets on ``host:port`` (replying to each sender) until ``stop()``.
+
+    With a side link (:mod:`sitl.backends.side_link`) its commands are read as they
+    arrive, and it speaks after every frame (its periods are simulated time).
+    """
+    with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind((host, port))
+        sock.setblocking(False)
+        watch = [sock] + ([side.link.transport.sock] if side is not None else [])
+        while not stop():
+            ready, _, _ = select.select(watch, [], [], 0.2)
+            if side is not None and len(watch) > 1 and watch[1] in ready:
+                side.poll()
+            if sock not in ready:
+                continue
+            for _ in range(64):   # everything waiting, bounded
+                try:
+                    data, addr = sock.recvfrom(2048)
+                except (BlockingIOError, InterruptedError):
+                    break
+                except ConnectionRefusedError:
+                    continue
+                reply = backend.handle(data)
+                if reply is None:
+                    continue
+                try:
+                    sock.sendto(reply, addr)
+                except OSError as exc:
+                    log.debug("cannot answer %s: %s", addr, exc)
+                if side is not None:
+                    side.tick()
+
+
+def wall_rate(frames: int, wall_s: float) -> float:
+    """Frames per wall second (for the run's summary)."""
+    return frames / wall_s if wall_s > 0 and math.isfinite(wall_s) else 0.0

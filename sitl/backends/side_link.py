@@ -1,0 +1,142 @@
+"""Our own small MAVLink link beside ArduPilot's: the launcher and the rocket.
+
+Under ``--backend ardupilot-json`` ArduPilot is the vehicle's autopilot and speaks
+for it (system 1 + N). What ArduPilot does not know of, the launcher, the rocket,
+the energy and the launch report, is spoken by the rocket's system,
+``101 + N`` (component 1, ``MAV_TYPE_ROCKET``), on a link of its own (by default to
+the ground-station port ``udp:127.0.0.1:14550 + 10·N``, where ArduPilot's MAVProxy
+``--out`` also sends, so one ground station sees both systems):
+
+* HEARTBEAT at 1 Hz (``MAV_STATE_STANDBY`` while loaded, ``ACTIVE`` in flight);
+* GLOBAL_POSITION_INT at 10 Hz: the rocket where it is (on the vehicle while loaded);
+* the energy NAMED_VALUE_FLOATs (``E_KIN`` … ``E_SPEC``) at 2 Hz;
+* the simulation's STATUSTEXTs (the launcher firing, the launch, a crash) and the
+  launch report (``LR_*``, as on the main link) at the launch and when it is final;
+* ``COMMAND_LONG`` ``MAV_CMD_USER_1`` to system ``101 + N``: launch at param1 m/s
+  (0 or NaN: the configured motor, or the launcher's default velocity), answered
+  with COMMAND_ACK (ACCEPTED, or DENIED with a STATUSTEXT saying why); any other
+  command to it is UNSUPPORTED. Messages for other systems are not ours.
+
+Every period is simulated time: the physics moves only when ArduPilot sends a frame.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from sitl.autopilot.events import (
+    LaunchEvent,
+    LaunchReportComplete,
+    Severity,
+    StatusText,
+)
+from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET
+from sitl.mavlink.encoders.fields import i16, i32
+from sitl.mavlink.link import Link
+from sitl.mavlink.services.base import statustext
+from sitl.mavlink.services.events import launch_report_messages
+from sitl.runtime.simulation import Simulation
+
+HEARTBEAT_US = 1_000_000
+POSITION_US = 100_000
+ENERGY_US = 500_000
+
+
+@dataclass(frozen=True, slots=True)
+class _Stamp:
+    """What :func:`launch_report_messages` needs of a context: the boot time."""
+
+    time_boot_ms: int
+
+
+class SideLink:
+    """The rocket's system on its own link (see the module docstring); no sockets of its own."""
+
+    def __init__(self, sim: Simulation, link: Link, sysid: int,
+                 on_text: Callable[[str], None] | None = None) -> None:
+        self.sim = sim
+        #: called with each STATUSTEXT's text too (the CLI prints them for the person at the console)
+        self.on_text = on_text
+        self.link = link
+        self.sysid = sysid
+        self._due = {"hb": 0, "pos": 0, "energy": 0}
+        self._chunk = 0
+        self.launches = 0
+
+    def poll(self) -> int:
+        """Handle what is waiting on the link; returns the number of messages read."""
+        msgs = self.link.receive(self.sim.t_us)
+        for msg, addr in msgs:
+            if msg.get_type() == "COMMAND_LONG" and msg.target_system == self.sysid:
+                self._command(msg, addr)
+        return len(msgs)
+
+    def _command(self, m: Any, addr: Any) -> None:
+        if m.command != MAV.MAV_CMD_USER_1:
+            self._ack(m, MAV.MAV_RESULT_UNSUPPORTED, addr)
+            return
+        speed = float(m.param1)
+        if not math.isfinite(speed) or speed == 0.0:
+            speed = 0.0 if self.sim.vehicle.rocket.motor is not None else self.sim.vehicle.launcher.default_velocity_mps
+        out = self.sim.launch(speed)
+        self._ack(m, MAV.MAV_RESULT_ACCEPTED if out.accepted else MAV.MAV_RESULT_DENIED, addr)
+        self.tick()   # the refusal's STATUSTEXT or the launch report, at once
+
+    def _ack(self, m: Any, result: int, addr: Any) -> None:
+        self._send(MAV.MAVLink_command_ack_message(m.command, result, 0, 0, m.get_srcSystem(),
+                                                   m.get_srcComponent()), addr)
+
+    def _send(self, msg: Any, addr: Any = None) -> None:
+        self.link.send(msg, addr, self.sim.t_us, sysid=self.sysid)
+
+    def tick(self) -> None:
+        """Send what is due at the simulation's time, and its events."""
+        sim, t = self.sim, self.sim.t_us
+        stamp = _Stamp((t // 1000) & 0xFFFFFFFF)
+        for ev in sim.drain_events():
+            if isinstance(ev, StatusText):
+                self._chunk = (self._chunk + 1) % 65536
+                for m in statustext(ev.severity, ev.text, self._chunk):
+                    self._send(m)
+                if self.on_text is not None:
+                    self.on_text(ev.text)
+            elif isinstance(ev, (LaunchEvent, LaunchReportComplete)):
+                self.launches += isinstance(ev, LaunchEvent)
+                for m in launch_report_messages(stamp, ev.report):  # type: ignore[arg-type]
+                    self._send(m)
+        due = self._due
+        if t >= due["hb"]:
+            due["hb"] = t + HEARTBEAT_US
+            flying = sim.rocket is not None and sim.rocket.in_flight
+            self._send(MAV.MAVLink_heartbeat_message(
+                MAV_TYPE_ROCKET, MAV.MAV_AUTOPILOT_GENERIC, 0, 0,
+                MAV.MAV_STATE_ACTIVE if flying else MAV.MAV_STATE_STANDBY, 3))
+        if t >= due["pos"]:
+            due["pos"] = t + POSITION_US
+            self._send(self._position(stamp.time_boot_ms))
+        if t >= due["energy"]:
+            due["energy"] = t + ENERGY_US
+            e = sim.energy()
+            for name, v in (("E_KIN", e.kinetic_j), ("E_POT", e.potential_j), ("E_ROT", e.rotational_j),
+                            ("E_TOT", e.total_j), ("E_SPEC", e.specific_j_per_kg)):
+                self._send(MAV.MAVLink_named_value_float_message(stamp.time_boot_ms, name.encode(), v))
+
+    def _position(self, time_boot_ms: int) -> Any:
+        sim = self.sim
+        r = sim.rocket
+        if r is not None:
+            pos, vel = r.pos_ned_m, (r.vel_ned_mps if r.in_flight else (0.0, 0.0, 0.0))
+        else:   # on the vehicle (or in its tube)
+            pos, vel = sim.state.pos_ned_m, sim.state.vel_ned_mps
+        g = sim.sensors.local.ned_to_geodetic(pos)
+        hdg = int(round(math.degrees(math.atan2(vel[1], vel[0])) % 360 * 100)) % 36000
+        return MAV.MAVLink_global_position_int_message(
+            time_boot_ms, i32(g.lat_deg * 1e7), i32(g.lon_deg * 1e7), i32(g.alt_m * 1000), i32(-pos[2] * 1000),
+            i16(vel[0] * 100), i16(vel[1] * 100), i16(vel[2] * 100), hdg)
+
+    def status(self, text: str, severity: int = Severity.INFO) -> None:
+        """A STATUSTEXT from the rocket's system now."""
+        for m in statustext(severity, text):
+            self._send(m)
