@@ -378,7 +378,8 @@ def _ardupilot_json(args: argparse.Namespace, cfg: VehicleConfig, home: GeoPoint
         print(f"sitl: cannot open the side link to udp:{side_out[0]}:{side_out[1]}: {exc}", file=sys.stderr)
         return 2
     side = SideLink(sim, Link(transport, rocket_sysid), rocket_sysid,
-                    on_text=lambda text: print(f"sitl: {sim.t_s:8.3f} s  {text}", flush=True))
+                    on_text=lambda text: print(f"sitl: {backend.t_frame_s:8.3f} s  {text}", flush=True),
+                    reset=backend.reset)
     stop = {"now": False}
     signal.signal(signal.SIGINT, lambda *_: stop.update(now=True))
     signal.signal(signal.SIGTERM, lambda *_: stop.update(now=True))

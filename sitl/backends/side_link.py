@@ -15,6 +15,8 @@ the ground-station port ``udp:127.0.0.1:14550 + 10·N``, where ArduPilot's MAVPr
 * ``COMMAND_LONG`` ``MAV_CMD_USER_1`` to system ``101 + N``: launch at param1 m/s
   (0 or NaN: the configured motor, or the launcher's default velocity), answered
   with COMMAND_ACK (ACCEPTED, or DENIED with a STATUSTEXT saying why); any other
+  ``MAV_CMD_USER_2`` resets the scenario (param1 0 the current one, 1 ``ground``, 2
+  ``hover50``), which ArduPilot sees as its physics' timestamp going back; any other
   command to it is UNSUPPORTED. Messages for other systems are not ours.
 
 Every period is simulated time: the physics moves only when ArduPilot sends a frame.
@@ -32,10 +34,11 @@ from sitl.autopilot.events import (
     Severity,
     StatusText,
 )
-from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET
+from sitl.mavlink.dialect import MAV, MAV_CMD_RESET, MAV_TYPE_ROCKET
 from sitl.mavlink.encoders.fields import i16, i32
 from sitl.mavlink.link import Link
 from sitl.mavlink.services.base import statustext
+from sitl.mavlink.services.command import RESET_SCENARIOS
 from sitl.mavlink.services.events import launch_report_messages
 from sitl.runtime.simulation import Simulation
 
@@ -55,8 +58,11 @@ class SideLink:
     """The rocket's system on its own link (see the module docstring); no sockets of its own."""
 
     def __init__(self, sim: Simulation, link: Link, sysid: int,
-                 on_text: Callable[[str], None] | None = None) -> None:
+                 on_text: Callable[[str], None] | None = None,
+                 reset: Callable[[str | None], None] | None = None) -> None:
         self.sim = sim
+        #: the scenario reset (the JSON backend's, which also restarts its frame time); None: refused
+        self._reset = reset
         #: called with each STATUSTEXT's text too (the CLI prints them for the person at the console)
         self.on_text = on_text
         self.link = link
@@ -74,6 +80,18 @@ class SideLink:
         return len(msgs)
 
     def _command(self, m: Any, addr: Any) -> None:
+        if m.command == MAV_CMD_RESET and self._reset is not None:
+            code = float(m.param1)
+            if not math.isfinite(code) or code not in RESET_SCENARIOS:
+                self._ack(m, MAV.MAV_RESULT_DENIED, addr)
+                self.status(f"reset: unknown scenario code {code:g} (0 current, 1 ground, 2 hover50)",
+                            Severity.WARNING)
+                return
+            self._reset(RESET_SCENARIOS[int(code)])
+            self._due = dict.fromkeys(self._due, self.sim.t_us)
+            self._ack(m, MAV.MAV_RESULT_ACCEPTED, addr)
+            self.status(f"Reset to scenario {self.sim.scenario.name}", Severity.NOTICE)
+            return
         if m.command != MAV.MAV_CMD_USER_1:
             self._ack(m, MAV.MAV_RESULT_UNSUPPORTED, addr)
             return

@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import json
+import struct
+
 import pytest
 
+from sitl.backends.ardupilot_json import JsonBackend
 from sitl.backends.side_link import SideLink
 from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET, new_codec
 from sitl.mavlink.link import Link
@@ -86,3 +90,23 @@ def test_commands_for_other_systems_are_not_ours(default_vehicle):
     command(t, MAV.MAV_CMD_USER_1, 55.0, target=1)
     s.poll()
     assert not [m for m in sent(t) if m.get_type() == "COMMAND_ACK"] and sim.rocket_loaded
+
+
+def test_mav_cmd_user_2_resets_the_scenario_and_arducopter_sees_time_go_back(default_vehicle):
+    sim = Simulation(default_vehicle, scenario="hover50", autopilot=False, seed=3)
+    backend = JsonBackend(sim)
+    t = MemoryTransport(GCS)
+    s = SideLink(sim, Link(t, 101), 101, reset=backend.reset)
+    for k in range(1, 301):
+        backend.handle(struct.pack("<HHI16H", 18458, 1000, k, *([1000] * 16)))   # motors off: it falls
+    assert sim.state.pos_ned_m[2] > -50.0 and backend.t_frame_s == pytest.approx(0.3)
+    command(t, MAV.MAV_CMD_USER_2, 7.0)
+    s.poll()
+    assert [a.result for a in sent(t) if a.get_type() == "COMMAND_ACK"] == [MAV.MAV_RESULT_DENIED]
+    command(t, MAV.MAV_CMD_USER_2, 2.0)
+    s.poll()
+    msgs = sent(t)
+    assert [a.result for a in msgs if a.get_type() == "COMMAND_ACK"] == [MAV.MAV_RESULT_ACCEPTED]
+    assert any(m.get_type() == "STATUSTEXT" and "Reset to scenario hover50" in m.text for m in msgs)
+    doc = json.loads(backend.handle(struct.pack("<HHI16H", 18458, 1000, 301, *([1000] * 16))))
+    assert doc["timestamp"] == pytest.approx(0.001) and doc["position"][2] == pytest.approx(-50.0, abs=0.01)
