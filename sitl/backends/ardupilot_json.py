@@ -162,7 +162,10 @@ class JsonBackend:
             "velocity_wind": list(sim.world.wind_ned_mps),
             "battery": {"voltage": b.voltage_v, "current": b.current_a},
         }
-        return ("\n" + json.dumps(doc, separators=(",", ":")) + "\n").encode()
+        # ArduPilot's parser is strstr-based, not JSON: it finds a key's first occurrence (so
+        # "velocity" must come before "velocity_wind") and skips the key plus two characters
+        # (three in older releases: '": '), so keep json's default ", " and ": " separators.
+        return ("\n" + json.dumps(doc) + "\n").encode()
 
 
 def serve(backend: JsonBackend, host: str, port: int, stop: Callable[[], bool],

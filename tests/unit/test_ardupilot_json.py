@@ -287,3 +287,57 @@ def test_the_servo_ignites_a_rocket_motor_and_the_channel_is_a_parameter():
         b.handle(servo16(k, pwm, extra={11: 1900}))
     r = sim.rocket
     assert r is not None and math.hypot(*r.vel_ned_mps) > 18.0
+
+
+# SIM_JSON.cpp's parser, as it is: strstr for the section, then for the key after it, skip the
+# key and 2 characters (3 in older releases, which then sscanf "[%f, %f, %f]"), atof the value.
+SIM_JSON_KEYS = [("", "timestamp", 1), ("imu", "gyro", 3), ("imu", "accel_body", 3), ("", "position", 3),
+                 ("", "quaternion", 4), ("", "velocity", 3), ("", "velocity_wind", 3),
+                 ("battery", "voltage", 1), ("battery", "current", 1)]
+
+
+def _atof(text: str) -> float:
+    import re
+    m = re.match(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?", text)
+    return float(m.group(0)) if m else 0.0
+
+
+def sim_json_parse(line: str, skip: int) -> dict:
+    out = {}
+    for section, key, n in SIM_JSON_KEYS:
+        p = line.find(section)
+        assert p >= 0, section
+        p = line.find(key, p + len(section) + 1 if section else p)
+        assert p >= 0, key
+        p += len(key) + skip
+        if n == 1:
+            out[key] = _atof(line[p:])
+        elif skip == 3:   # sscanf(p, "[%f, %f, %f]"): the bracket must be right there
+            assert line[p] == "[", (key, line[p:p + 10])
+            out[key] = [_atof(x) for x in line[p + 1:line.index("]", p)].split(",")]
+        else:             # parse_array: skip to each number, atof, expect commas
+            body = line[p:line.index("]", p)]
+            out[key] = [_atof(x.lstrip(" [")) for x in body.split(",")]
+        if n > 1:
+            assert len(out[key]) == n, key
+    return out
+
+
+@pytest.mark.parametrize("skip", [2, 3])
+def test_arducopters_own_parser_reads_every_field(default_vehicle, skip):
+    b = backend(default_vehicle)
+    pwm = list(hover_pwm(b.sim))
+    pwm[2] += 60
+    for k in range(1, 1501):   # 1.5 s: timestamps >= 1 (a skipped digit would show), every field moving
+        reply = b.handle(servo16(k, pwm))
+    line = reply.decode().split("\n")[1]
+    got = sim_json_parse(line, skip)
+    doc = reply_doc(reply)
+    assert got["timestamp"] == doc["timestamp"] == pytest.approx(1.5)
+    assert got["gyro"] == pytest.approx(doc["imu"]["gyro"], rel=1e-12)
+    assert got["accel_body"] == pytest.approx(doc["imu"]["accel_body"], rel=1e-12)
+    assert got["position"] == pytest.approx(doc["position"], rel=1e-12)
+    assert got["velocity"] == pytest.approx(doc["velocity"], rel=1e-12)     # not velocity_wind
+    assert got["quaternion"] == pytest.approx(doc["quaternion"], rel=1e-12)
+    assert got["voltage"] == pytest.approx(doc["battery"]["voltage"], rel=1e-12)
+    assert abs(doc["velocity"][2]) > 1e-3 and max(abs(w) for w in doc["imu"]["gyro"]) > 1e-3
