@@ -150,3 +150,50 @@ def test_a_vehicle_file_with_a_bad_motor_names_the_key(tmp_path):
     heavy.write_text("base: j360\nname: heavy\nrocket: {mass_kg: 1.0}\n")
     with pytest.raises(ConfigError, match="must weigh less than the whole rocket"):
         load_vehicle(heavy)
+
+
+@pytest.mark.parametrize("plume", [0.0, 0.05, 0.3])
+def test_the_tube_conserves_vehicle_rocket_and_exhaust_momentum(plume):
+    # Along the launcher's axis, vehicle + rocket + exhaust change momentum only by gravity's
+    # pull on the rocket along the axis: the guide, friction and plume are internal.  The test
+    # integrates the exhaust's momentum itself (each burned gram leaves at the rocket's speed
+    # less the exhaust speed), with a finer step than the model's.
+    from dataclasses import replace
+
+    from sitl.config import load_vehicle
+    from sitl.core.frames import body_to_ned
+    from sitl.physics.launch import LaunchSettings
+    from sitl.physics.model import VehicleState
+    from sitl.physics.recoil import tube
+
+    base = load_vehicle("j360").vehicle
+    params = replace(base, launcher=replace(base.launcher, plume_fraction=plume))
+    state = VehicleState(pos_ned_m=(0.0, 0.0, -50.0))
+    settings = LaunchSettings("tube", params.launcher.recoil_fraction, 0.0, 10.0)
+    sep = tube.separate(state, None, settings, params, 1000)
+    u = body_to_ned(state.q_wxyz, params.launcher.direction_frd())
+    t_exit, v_exit, thrust_j, friction_j, _ = tube.tube_phase(params, u)
+    body = tube.body_of(params)
+    g, mu = params.gravity_mps2, params.launcher.tube_friction
+    # The vehicle's axial impulse from the recoil force the model applies.
+    f = sep.recoil.force_ned_n
+    j_vehicle = sum(f[i] * u[i] for i in range(3)) * sep.recoil.duration_us * 1e-6
+    assert j_vehicle == pytest.approx(friction_j - plume * thrust_j, rel=1e-3, abs=1e-4)
+    # The rocket and its exhaust, integrated here.
+    dt = 1e-6
+    t = v = 0.0
+    p_exhaust = gravity_j = 0.0
+    g_along = g * u[2]
+    while t < t_exit:
+        m0, m1 = body.mass(t), body.mass(t + dt)
+        v_e = body.motor.thrust(t + 0.5 * dt) * dt / (m0 - m1) if m0 > m1 else 0.0
+        p_exhaust += (m0 - m1) * (v - v_e)
+        gravity_j += m0 * g_along * dt
+        v += rail_acceleration(t + 0.5 * dt, body, u, g, mu) * dt
+        t += dt
+    assert v == pytest.approx(v_exit, rel=1e-3)
+    p_exhaust += plume * thrust_j              # the plume's share went into the airframe
+    p_rocket = body.mass(t_exit) * v_exit
+    total = j_vehicle + p_rocket + p_exhaust
+    assert total == pytest.approx(gravity_j, abs=1e-3 * thrust_j)
+    assert abs(p_rocket) > 10.0 and abs(gravity_j) > 0.1    # a real exchange, a real gravity term
