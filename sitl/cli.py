@@ -48,7 +48,7 @@ from sitl.mavlink.tlog import TlogWriter
 from sitl.mavlink.transport import UdpTransport, parse_endpoint
 from sitl.mavlink.vehicle import MavlinkVehicle
 from sitl.runtime.clock import Clock, make_clock, unix_time_s
-from sitl.runtime.runner import Runner
+from sitl.runtime.runner import DEFAULT_WAKE_HZ, Runner
 from sitl.runtime.scenarios import SCENARIOS
 from sitl.runtime.simulation import DEFAULT_HOME, Simulation, SimulationStatus
 from sitl.runtime.state_file import StateFile, StateFileError, default_path
@@ -206,6 +206,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--bind", default=None, help="local address of the output sockets (default: loopback)")
     p.add_argument("--speedup", type=_speedup, default=1.0, metavar="FACTOR|max",
                    help="simulated seconds per wall second, or 'max' (default 1)")
+    p.add_argument("--wake-hz", type=float, default=None, metavar="HZ",
+                   help="at real time or a fixed speed-up, wake this often a wall second when no packet arrives "
+                        "(default 5: stream messages due meanwhile go out on waking, each at its own simulated "
+                        "time; 10 or more sends every 10 Hz message on its own, for about 1.5x the CPU)")
     p.add_argument("--tlog", type=Path, default=None, help="record every message sent and received")
     p.add_argument("--signing-passphrase", default=None, metavar="TEXT",
                    help="MAVLink 2 signing with key SHA-256(TEXT), as MAVProxy's 'signing setup'")
@@ -416,6 +420,8 @@ def main(argv: list[str] | None = None) -> int:
                      "rockets' ids, sysid + 100, must fit in 255)")
     if args.duration is not None and not (math.isfinite(args.duration) and args.duration > 0):
         parser.error("--duration must be a positive number of seconds")
+    if args.wake_hz is not None and not (math.isfinite(args.wake_hz) and 1.0 <= args.wake_hz <= 1000.0):
+        parser.error("--wake-hz must be 1..1000")
     try:
         cfg = load_vehicle(args.vehicle)
     except ConfigError as exc:
@@ -446,7 +452,8 @@ def main(argv: list[str] | None = None) -> int:
     # vehicles cost one set of wake-ups (see sitl.runtime.runner), not N.
     for m in members:
         m.vehicle.route_to([other.vehicle for other in members])
-    runner = Runner([m.sim for m in members], clock, [m.vehicle for m in members])
+    runner = Runner([m.sim for m in members], clock, [m.vehicle for m in members],
+                    DEFAULT_WAKE_HZ if args.wake_hz is None else args.wake_hz)
     signal.signal(signal.SIGINT, lambda *_: runner.request_stop())
     signal.signal(signal.SIGTERM, lambda *_: runner.request_stop())
     speed = "as fast as possible" if args.speedup is None else f"{args.speedup:g}x real time"

@@ -158,7 +158,7 @@ def _cpu_s(pid: int) -> float:
     return (int(parts[11]) + int(parts[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def _realtime_run(count: int, wall_s: float, settle_s: float = 3.0) -> tuple[float, float]:
+def _realtime_run(count: int, wall_s: float, settle_s: float = 3.0, extra: tuple[str, ...] = ()) -> tuple[float, float]:
     """``sitl --count N`` hovering at real time with the default streams: (CPU % of one core over
     ``wall_s`` after ``settle_s`` of start-up, the real-time factor the run reported)."""
     import re
@@ -169,7 +169,7 @@ def _realtime_run(count: int, wall_s: float, settle_s: float = 3.0) -> tuple[flo
     duration = settle_s + wall_s + 1.0
     proc = subprocess.Popen([sys.executable, "-m", "sitl", "--state", "none", "--scenario", "hover50",
                              "--count", str(count), "--speedup", "1", "--duration", str(duration),
-                             "--out", f"udp:127.0.0.1:{gcs}", "--out", f"udp:127.0.0.1:{api}"],
+                             "--out", f"udp:127.0.0.1:{gcs}", "--out", f"udp:127.0.0.1:{api}", *extra],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(settle_s)
     c0, t0 = _cpu_s(proc.pid), time.monotonic()
@@ -185,6 +185,8 @@ def bench_realtime(wall_s: float, counts: tuple[int, ...]) -> dict[str, float]:
     """CPU of one vehicle hovering at real time, and how many hold 1.0x in one process on one core."""
     cpu, _ = _realtime_run(1, wall_s)
     out: dict[str, float] = {"realtime_cpu_pct": round(cpu, 2)}
+    # The same with every 10 Hz stream message sent on its own (sitl --wake-hz 10).
+    out["realtime_cpu_pct_wake10"] = round(_realtime_run(1, wall_s, extra=("--wake-hz", "10"))[0], 2)
     held = 0
     for n in counts:
         pct, rtf = _realtime_run(n, wall_s)
@@ -300,7 +302,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"one vehicle hovering at real time, CPU over {args.realtime_seconds:g} s; then sitl --count "
           f"{', '.join(map(str, counts))} ...", flush=True)
     out.update(bench_realtime(args.realtime_seconds, counts))
-    print(f"  {out['realtime_cpu_pct']} % of a core for one vehicle; "
+    print(f"  {out['realtime_cpu_pct']} % of a core for one vehicle ({out['realtime_cpu_pct_wake10']} % "
+          "with --wake-hz 10); "
           + "; ".join(f"{n}: {out[f'realtime_{n}_cpu_pct']} %, {out[f'realtime_{n}_rtf']}x" for n in counts)
           + f"; {out['vehicles_per_core']} held 1.0x per core")
     print("dispersion study (tools/studies/momentum_wind.yaml, 200 runs) on 1 and 2 local Dask workers ...",

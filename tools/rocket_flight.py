@@ -109,6 +109,21 @@ def drone_launch(vehicle: str, plot: Path | None, as_json: bool) -> int:
     return 0
 
 
+def _cd_table(text: str) -> tuple[tuple[float, float], ...]:
+    """``0:0.45,0.9:0.5,1.2:0.7`` → ((0.0, 0.45), (0.9, 0.5), (1.2, 0.7)); Mach increasing, C_d >= 0."""
+    rows: list[tuple[float, float]] = []
+    try:
+        for item in text.split(","):
+            m, _, cd = item.partition(":")
+            rows.append((float(m), float(cd)))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected MACH:CD,MACH:CD,..., got {text!r}") from None
+    if not rows or any(not (math.isfinite(m) and math.isfinite(c) and m >= 0 and c >= 0) for m, c in rows) \
+            or any(b[0] <= a[0] for a, b in zip(rows, rows[1:])):
+        raise argparse.ArgumentTypeError(f"{text!r}: Mach numbers must increase from 0 or more, C_d >= 0")
+    return tuple(rows)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--drone", default=None, metavar="VEHICLE",
@@ -117,6 +132,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--dry-mass-kg", type=_positive, help="the rocket without its motor")
     ap.add_argument("--diameter-m", type=_positive)
     ap.add_argument("--cd", type=_positive, help="drag coefficient (on the body's cross-section)")
+    ap.add_argument("--cd-mach", type=_cd_table, default=(), metavar="M:CD,M:CD,...",
+                    help="the drag coefficient against Mach instead of --cd (linear between, held beyond)")
     ap.add_argument("--rail-length-m", type=_positive)
     ap.add_argument("--elevation-deg", type=float, help="rail elevation above the horizon")
     ap.add_argument("--heading-deg", type=float, default=0.0, help="rail heading (true, default 0: north)")
@@ -129,6 +146,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.drone is not None:
         return drone_launch(args.drone, args.plot, args.json)
+    if args.cd is None and args.cd_mach:
+        args.cd = args.cd_mach[0][1]
     missing = [n for n in ("motor", "dry_mass_kg", "diameter_m", "cd", "rail_length_m", "elevation_deg")
                if getattr(args, n) is None]
     if missing:
@@ -140,7 +159,7 @@ def main(argv: list[str] | None = None) -> int:
     except MotorError as exc:
         print(f"rocket_flight: {exc}", file=sys.stderr)
         return 2
-    body = RocketBody(args.dry_mass_kg, args.diameter_m, args.cd, motor)
+    body = RocketBody(args.dry_mass_kg, args.diameter_m, args.cd, motor, args.cd_mach)
     try:
         r = fly_from_ground(body, args.rail_length_m, args.elevation_deg, args.heading_deg, args.friction,
                             wind_ned_mps=wind_vector_ned(args.wind_mps, args.wind_from_deg), dt_s=args.dt)

@@ -144,6 +144,9 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
             if motor.total_kg >= rk["mass_kg"]:
                 problems.append(f"rocket.motor: the motor ({motor.total_kg:g} kg) must weigh less than the whole "
                                 f"rocket (rocket.mass_kg {rk['mass_kg']:g})")
+    if rk["drag_area_mach_m2"] and motor is None:
+        problems.append("rocket.drag_area_mach_m2: a Mach table is for a rocket with a motor (rocket.motor); "
+                        "a rocket launched at a given speed uses drag_area_m2")
     if rec["model"] == "tube" and (motor is None or not tube):
         problems.append("launcher.recoil.model: 'tube' needs rocket.motor and launcher.tube")
     params = VehicleParams(
@@ -152,7 +155,7 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
         frame=FrameParams(q["arm_length_m"]),
         rotor=RotorParams(rot["thrust_coeff_n_per_radps2"], rot["torque_coeff_nm_per_radps2"],
                           rot["time_constant_s"], rot["max_speed_radps"]),
-        rocket=RocketParams(rk["mass_kg"], rk["length_m"], rk["drag_area_m2"], motor),
+        rocket=RocketParams(rk["mass_kg"], rk["length_m"], rk["drag_area_m2"], motor, rk["drag_area_mach_m2"]),
         launcher=LauncherParams(la["mount_frd_m"], la["elevation_deg"], rec["model"],
                                 rec["recoil_fraction"], rec["pulse_duration_s"], rec["thesis_window_s"],
                                 la["default_velocity_mps"], tube.get("length_m", 0.0), tube.get("friction", 0.0),

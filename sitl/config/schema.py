@@ -24,8 +24,10 @@ class Field:
     """A leaf value.
 
     ``kind`` is one of ``float``, ``int``, ``str``, ``bool``, ``vec3`` (three
-    floats) or ``params`` (a mapping of autopilot parameter name → number).
-    ``gt``/``ge``/``le``/``lt`` bound numbers (each element of a ``vec3``).
+    floats), ``table`` (a list of ``[x, y]`` pairs, x strictly increasing) or
+    ``params`` (a mapping of autopilot parameter name → number).
+    ``gt``/``ge``/``le``/``lt`` bound numbers (each element of a ``vec3``; the
+    ``y`` of a ``table``, whose ``x`` must be at least 0).
     """
 
     kind: str
@@ -102,6 +104,24 @@ def _validate_field(path: str, v: Any, f: Field, errors: list[str]) -> Any:
             return None
         out = [_check_number(f"{path}[{i}]", e, f, errors) for i, e in enumerate(v)]
         return None if any(e is None for e in out) else tuple(out)
+    if f.kind == "table":
+        if not isinstance(v, (list, tuple)):
+            errors.append(f"{path}: expected a list of [x, y] pairs, got {v!r}")
+            return None
+        rows = []
+        for i, row in enumerate(v):
+            if not isinstance(row, (list, tuple)) or len(row) != 2:
+                errors.append(f"{path}[{i}]: expected a pair [x, y], got {row!r}")
+                return None
+            x = _check_number(f"{path}[{i}][0]", row[0], Field("float", ge=0.0), errors)
+            y = _check_number(f"{path}[{i}][1]", row[1], f, errors)
+            if x is None or y is None:
+                return None
+            if rows and x <= rows[-1][0]:
+                errors.append(f"{path}[{i}]: x must increase ({x:g} after {rows[-1][0]:g})")
+                return None
+            rows.append((x, y))
+        return tuple(rows)
     if f.kind == "params":
         if not isinstance(v, Mapping):
             errors.append(f"{path}: expected a mapping of parameter names to numbers, got {v!r}")
@@ -195,6 +215,9 @@ VEHICLE_SCHEMA = Section({
         "mass_kg": Field("float", **POSITIVE),
         "length_m": Field("float", ge=0.0),
         "drag_area_m2": Field("float", ge=0.0),
+        "drag_area_mach_m2": Field("table", default=(), ge=0.0,
+                                   doc="C_d·A (m²) against Mach, [[mach, cda], ...], interpolated, for the "
+                                       "powered flight of a rocket with a motor (empty: drag_area_m2 at all speeds)"),
         "motor": Field("str", default="", doc="a RASP .eng file (shipped name or path); empty: no motor"),
     }),
     "launcher": Section({

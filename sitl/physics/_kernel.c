@@ -5,6 +5,7 @@
  * makes it fast.  tests/unit/test_kernel.py checks that both give the same step.
  *
  * rk4_step(x: 13 floats, w0: 4, cmd: 4, e: 9, dt: float, c: 44) -> 17-tuple
+ * rk4_steps(x, w0, cmd, e, dt, c, n) -> (17-tuple, steps taken)
  * specific_force(x: 13 floats, w: 4, e: 9, c: 44) -> 3-tuple
  * (see kernel.py for the meaning of each element and the constants layout).
  *
@@ -111,30 +112,22 @@ static void deriv(const double *x, const double *f, const double *e, const doubl
     d[12] = c[17] * mx + c[18] * my + c[19] * mz;
 }
 
-static PyObject *rk4_step(PyObject *self, PyObject *args)
+/* One step in place: x (13) and the rotor speeds w (4) advance by dt under cmd. */
+static void step_once(double *x, double *w, const double *cmd, const double *e, double dt, const double *c)
 {
-    PyObject *xo, *w0o, *cmdo, *eo, *co;
-    double dt;
-    double x[13], w0[4], cmd[4], e[N_EXTERNAL], c[N_CONSTANTS];
-    if (!PyArg_ParseTuple(args, "OOOOdO", &xo, &w0o, &cmdo, &eo, &dt, &co))
-        return NULL;
-    if (read_floats(xo, x, 13, "x") || read_floats(w0o, w0, 4, "w0") || read_floats(cmdo, cmd, 4, "cmd")
-        || read_floats(eo, e, N_EXTERNAL, "e") || read_floats(co, c, N_CONSTANTS, "constants"))
-        return NULL;
-
     double half = exp(-0.5 * dt / c[22]);
     double full = half * half;
     double mid[4], end[4];
     for (int i = 0; i < 4; i++) {
-        mid[i] = cmd[i] + (w0[i] - cmd[i]) * half;
-        end[i] = cmd[i] + (w0[i] - cmd[i]) * full;
+        mid[i] = cmd[i] + (w[i] - cmd[i]) * half;
+        end[i] = cmd[i] + (w[i] - cmd[i]) * full;
     }
     double fa[9], fb[9], fc[9];
-    wrench(w0[0], w0[1], w0[2], w0[3], c, e, fa);
+    wrench(w[0], w[1], w[2], w[3], c, e, fa);
     wrench(mid[0], mid[1], mid[2], mid[3], c, e, fb);
     wrench(end[0], end[1], end[2], end[3], c, e, fc);
 
-    double h = 0.5 * dt, k1[13], k2[13], k3[13], k4[13], y[13], n[13];
+    double h = 0.5 * dt, k1[13], k2[13], k3[13], k4[13], y[13];
     deriv(x, fa, e, c, k1);
     for (int i = 0; i < 13; i++) y[i] = x[i] + h * k1[i];
     deriv(y, fb, e, c, k2);
@@ -143,21 +136,68 @@ static PyObject *rk4_step(PyObject *self, PyObject *args)
     for (int i = 0; i < 13; i++) y[i] = x[i] + dt * k3[i];
     deriv(y, fc, e, c, k4);
     double s = dt / 6.0;
-    for (int i = 0; i < 13; i++) n[i] = x[i] + s * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    for (int i = 0; i < 13; i++) x[i] = x[i] + s * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
     /* Renormalise the quaternion: RK4 drifts off the unit sphere by O(dt^5) a step. */
-    double qn = sqrt(n[6] * n[6] + n[7] * n[7] + n[8] * n[8] + n[9] * n[9]);
+    double qn = sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]);
     if (qn > 0.0) {
-        n[6] /= qn;
-        n[7] /= qn;
-        n[8] /= qn;
-        n[9] /= qn;
+        x[6] /= qn;
+        x[7] /= qn;
+        x[8] /= qn;
+        x[9] /= qn;
     }
+    for (int i = 0; i < 4; i++) w[i] = end[i];
+}
+
+static PyObject *state_tuple(const double *x, const double *w)
+{
     PyObject *out = PyTuple_New(17);
     if (out == NULL)
         return NULL;
-    for (int i = 0; i < 13; i++) PyTuple_SET_ITEM(out, i, PyFloat_FromDouble(n[i]));
-    for (int i = 0; i < 4; i++) PyTuple_SET_ITEM(out, 13 + i, PyFloat_FromDouble(end[i]));
+    for (int i = 0; i < 13; i++) PyTuple_SET_ITEM(out, i, PyFloat_FromDouble(x[i]));
+    for (int i = 0; i < 4; i++) PyTuple_SET_ITEM(out, 13 + i, PyFloat_FromDouble(w[i]));
     return out;
+}
+
+static PyObject *rk4_step(PyObject *self, PyObject *args)
+{
+    PyObject *xo, *w0o, *cmdo, *eo, *co;
+    double dt;
+    double x[13], w[4], cmd[4], e[N_EXTERNAL], c[N_CONSTANTS];
+    if (!PyArg_ParseTuple(args, "OOOOdO", &xo, &w0o, &cmdo, &eo, &dt, &co))
+        return NULL;
+    if (read_floats(xo, x, 13, "x") || read_floats(w0o, w, 4, "w0") || read_floats(cmdo, cmd, 4, "cmd")
+        || read_floats(eo, e, N_EXTERNAL, "e") || read_floats(co, c, N_CONSTANTS, "constants"))
+        return NULL;
+    step_once(x, w, cmd, e, dt, c);
+    return state_tuple(x, w);
+}
+
+static PyObject *rk4_steps(PyObject *self, PyObject *args)
+{
+    PyObject *xo, *w0o, *cmdo, *eo, *co;
+    double dt;
+    long n;
+    double x[13], w[4], cmd[4], e[N_EXTERNAL], c[N_CONSTANTS];
+    if (!PyArg_ParseTuple(args, "OOOOdOl", &xo, &w0o, &cmdo, &eo, &dt, &co, &n))
+        return NULL;
+    if (read_floats(xo, x, 13, "x") || read_floats(w0o, w, 4, "w0") || read_floats(cmdo, cmd, 4, "cmd")
+        || read_floats(eo, e, N_EXTERNAL, "e") || read_floats(co, c, N_CONSTANTS, "constants"))
+        return NULL;
+    long k = 0;
+    while (k < n) {
+        step_once(x, w, cmd, e, dt, c);
+        k++;
+        double sum = 0.0;
+        for (int i = 0; i < 13; i++) sum += x[i];
+        for (int i = 0; i < 4; i++) sum += w[i];
+        /* Stop where the caller must look: the ground reached, or the state not finite. */
+        if (x[2] >= 0.0 || !isfinite(sum))
+            break;
+    }
+    PyObject *state = state_tuple(x, w);
+    if (state == NULL)
+        return NULL;
+    return Py_BuildValue("(Nl)", state, k);
 }
 
 static PyObject *specific_force(PyObject *self, PyObject *args)
@@ -177,6 +217,7 @@ static PyObject *specific_force(PyObject *self, PyObject *args)
 
 static PyMethodDef methods[] = {
     {"rk4_step", rk4_step, METH_VARARGS, "One physics step (see sitl.physics.kernel.rk4_step)."},
+    {"rk4_steps", rk4_steps, METH_VARARGS, "Up to n physics steps (see sitl.physics.kernel.rk4_steps)."},
     {"specific_force", specific_force, METH_VARARGS,
      "What an accelerometer reads (see sitl.physics.kernel.specific_force)."},
     {NULL, NULL, 0, NULL},

@@ -177,15 +177,36 @@ def rk4_step(x, w0, cmd, e, dt, c):
     return (n0, n1, n2, n3, n4, n5, n6, n7, n8, n9, n10, n11, n12, e1, e2, e3, e4)
 
 
+_python_rk4_step = rk4_step
+
+
+def rk4_steps(x, w0, cmd, e, dt, c, n):
+    """Up to ``n`` steps under the same ``cmd`` and ``e``: ``(17-tuple, steps taken)``.
+
+    It stops early after a step that reaches the ground (``x[2] >= 0``) or leaves
+    a state that is not finite: the caller handles those.  The same floats as ``n``
+    calls of :func:`rk4_step`, without the interpreter between them.
+    """
+    k = 0
+    y = (*x, *w0)
+    while k < n:
+        y = _python_rk4_step(y[:13], y[13:], cmd, e, dt, c)
+        k += 1
+        if y[2] >= 0.0 or not math.isfinite(sum(y)):
+            break
+    return y, k
+
+
 #: The interpreted kernel, always available (tests compare the engines with it).
 py_rk4_step = rk4_step
+py_rk4_steps = rk4_steps
 py_specific_force = specific_force
 
 #: Which engine runs :func:`rk4_step`: "c" or "python".
 ENGINE = "python"
 if os.environ.get("SITL_KERNEL", "") != "python":
     try:
-        from sitl.physics._kernel import rk4_step, specific_force  # noqa: F811 - the compiled twins
+        from sitl.physics._kernel import rk4_step, rk4_steps, specific_force  # noqa: F811 - the compiled twins
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): same physics, slower
         pass

@@ -188,6 +188,26 @@ def step(state: VehicleState, throttle: Sequence[float], dt_s: float, model: Qua
     return StepResult(new)
 
 
+def steps_in_flight(state: VehicleState, throttle: Sequence[float], dt_s: float, model: QuadModel, n: int,
+                    wind_ned_mps: Vec3 | None = None) -> tuple[StepResult, int]:
+    """Up to ``n`` calls of :func:`step` at once for a vehicle in the air with no external wrench:
+    the same state, in one call of the kernel.  Returns the last step's result and how many ran
+    (fewer than ``n`` when the ground was reached or the state stopped being finite)."""
+    if state.landed:
+        raise ValueError("steps_in_flight: the vehicle is on the ground (use step)")
+    rotors = model.rotors
+    cmd = commanded_speeds(throttle, rotors.max_speed_radps)
+    wind = model.params.aero.wind_ned_mps if wind_ned_mps is None else wind_ned_mps
+    x, k = kernel.rk4_steps(state.as_x13(), state.rotor_radps, cmd, (*_NO_WRENCH, *wind), dt_s, model.constants, n)
+    if not math.isfinite(sum(x)):
+        return StepResult(state, StepStatus.NONFINITE), k
+    new = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
+                       (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
+    if x[2] >= 0.0:
+        return _touch_ground(new, state), k
+    return StepResult(new), k
+
+
 def _can_lift(q: Quat, force_frd_n: Vec3, weight_n: float) -> bool:
     """True when the upward component of the body force exceeds the weight."""
     w, qx, qy, qz = q

@@ -113,6 +113,8 @@ class RocketParams:
     drag_area_m2: float = 0.0
     #: its motor (None: the rocket leaves at a given velocity, as the study's); the mass above includes it
     motor: Motor | None = None
+    #: C_d·A (m²) against Mach, ((mach, cda), ...), for the powered flight (empty: ``drag_area_m2``)
+    drag_area_mach_m2: tuple[tuple[float, float], ...] = ()
 
     @property
     def dry_mass_kg(self) -> float:

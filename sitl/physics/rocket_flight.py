@@ -7,6 +7,7 @@ on the air-relative velocity ``v_a`` (ISA density at the altitude), gravity.
 * **On the rail** (or in the tube) it moves only along the launcher's axis ``u``:
   ``m s̈ = T − μ N − m g·u_down`` with the guide's normal force ``N = m g |u × down|``
   taking the rest of gravity; it leaves at the rail's length.
+* **Drag**: a constant C_d, or one against Mach (:attr:`RocketBody.cd_mach`).
 * **Free**, a stable rocket weathercocks: its nose, and so its thrust, points
   along the air-relative velocity (the 3-DOF model RocketPy calls a "point mass";
   the static margin's dynamics are left out, which is why this is 3-DOF, not 6).
@@ -27,16 +28,34 @@ from sitl.physics.motor import Motor
 
 @dataclass(frozen=True)
 class RocketBody:
-    """The rocket without its motor, and the motor."""
+    """The rocket without its motor, and the motor.
+
+    ``cd_mach``: the drag coefficient against Mach, ``((mach, cd), ...)``, linear in
+    between and held beyond the ends (a transonic rise, a supersonic fall); empty:
+    ``drag_coefficient`` at every speed.
+    """
 
     dry_mass_kg: float
     diameter_m: float
     drag_coefficient: float
     motor: Motor
+    cd_mach: tuple[tuple[float, float], ...] = ()
 
     @property
     def area_m2(self) -> float:
         return math.pi * 0.25 * self.diameter_m ** 2
+
+    def cd_at(self, mach: float) -> float:
+        """The drag coefficient at ``mach``."""
+        table = self.cd_mach
+        if not table:
+            return self.drag_coefficient
+        if mach <= table[0][0]:
+            return table[0][1]
+        for (m0, c0), (m1, c1) in zip(table, table[1:]):
+            if mach <= m1:
+                return c0 + (c1 - c0) * (mach - m0) / (m1 - m0)
+        return table[-1][1]
 
     def mass(self, t_s: float) -> float:
         return self.dry_mass_kg + self.motor.mass(t_s)
@@ -67,7 +86,8 @@ def free_derivative(pos: Vec3, vel: Vec3, t_s: float, body: RocketBody, g: float
     va = (vel[0] - wind_ned_mps[0], vel[1] - wind_ned_mps[1], vel[2] - wind_ned_mps[2])
     s = math.sqrt(va[0] * va[0] + va[1] * va[1] + va[2] * va[2])
     rho = atmosphere.density_kgm3(-pos[2])
-    k = 0.5 * rho * body.drag_coefficient * body.area_m2 / m
+    cd = body.cd_at(s / atmosphere.speed_of_sound_mps(-pos[2])) if body.cd_mach else body.drag_coefficient
+    k = 0.5 * rho * cd * body.area_m2 / m
     thrust = body.motor.thrust(t_s) / m
     if s > 1e-9:
         a = (thrust / s - k * s)

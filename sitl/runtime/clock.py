@@ -52,7 +52,8 @@ class Clock(Protocol):
 class RealTimeClock:
     """Simulated time paced to the wall clock, ``speedup`` times faster."""
 
-    MAX_LAG_S = 0.1
+    #: Behind by more than this (s), the clock re-anchors; more than the run loop's longest sleep.
+    MAX_LAG_S = 1.5
 
     def __init__(self, speedup: float = 1.0) -> None:
         if not speedup > 0.0:

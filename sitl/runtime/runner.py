@@ -5,16 +5,23 @@ every simulation in lockstep) → link in (``endpoint.poll``: services handle
 what arrived) → streams out (``endpoint.flush``).
 
 At real time or a fixed speed-up the loop *sleeps*: it steps every step whose
-time has come, serves the links, then waits on the endpoints' sockets until the
-next stream message is due (each endpoint says when: ``next_due_us()``) or at
-most ``MAX_SLEEP_WALL_S``.  A packet that arrives meanwhile wakes it at once:
-the steps due by then run and the packet is answered, so commands are not
-delayed.  It never wakes once per 1 ms physics step: that is what a vehicle
-hovering at real time used to pay for (8-10 % of a core, for wake-ups rather
-than physics; on this project's virtual machine a wake costs 60-140 µs of CPU
-by itself).  Simulated time stays exact: the same 1 ms steps, in order; only
-*when* on the wall they run is batched, as when running as fast as possible,
-where the links are served every ``AFAP_POLL_STEPS`` steps.
+time has come, serves the links, then waits on the endpoints' sockets for the
+wake period (``wake_hz``, default :data:`DEFAULT_WAKE_HZ` a wall second) or until
+the next stream message is due (each endpoint says when: ``next_due_us()``),
+whichever is later.  A packet that arrives meanwhile wakes it at once and is
+answered at once, at the simulated time reached (the physics is then at most a
+wake period behind the wall, as if the packet had come that much sooner); the
+steps due by then run after it, so replies do not wait for them.  The
+stream messages due during a sleep go out when it ends, each at its own
+simulated time (the catch-up stops at every due time to serve the links), so
+their rates and time stamps are exact and a 10 Hz stream arrives in pairs at
+5 wakes a second.  Why so few wakes: on this project's virtual machine a wake
+costs about 1 ms of CPU by itself (the sleep, and the caches and predictors the
+interpreter finds cold after it), which is most of what a vehicle hovering at
+real time pays (``tools/bench.py``: realtime_cpu_pct).  Simulated time stays
+exact: the same 1 ms steps, in order; only *when* on the wall they run is
+batched, as when running as fast as possible, where the links are served every
+``AFAP_POLL_STEPS`` steps.
 
 An endpoint is anything with ``poll()``, ``flush()``, ``wait(timeout_s)`` and
 ``sockets()``; this module never imports the MAVLink layer.
@@ -33,11 +40,13 @@ from sitl.runtime.simulation import Simulation, SimulationStatus
 log = logging.getLogger(__name__)
 
 AFAP_POLL_STEPS = 5
-#: At real time (or a fixed speed-up) the loop sleeps at most this long (wall seconds): it wakes
-#: sooner when a packet arrives or a stream message is due (the default streams: every 100 ms).
-MAX_SLEEP_WALL_S = 0.1
+#: At real time (or a fixed speed-up) the loop wakes this often a wall second when no packet
+#: arrives (``sitl --wake-hz``): 10 or more delivers each 10 Hz stream message on its own.
+DEFAULT_WAKE_HZ = 5.0
+#: ... and sleeps at most this long (wall seconds) when nothing is due.
+MAX_SLEEP_WALL_S = 1.0
 #: A wake runs at most this many steps before serving the links (a slow machine catching up).
-MAX_STEPS_PER_WAKE = 100
+MAX_STEPS_PER_WAKE = 500
 #: While the physics is stopped (diverged) the links are still served, this often.
 STOPPED_POLL_S = 0.01
 
@@ -71,10 +80,14 @@ class RunStats:
 class Runner:
     """Steps ``sims`` (one simulation or several in lockstep) under ``clock`` while serving ``endpoints``."""
 
-    def __init__(self, sims: Simulation | Sequence[Simulation], clock: Clock, endpoints: list[Endpoint]) -> None:
+    def __init__(self, sims: Simulation | Sequence[Simulation], clock: Clock, endpoints: list[Endpoint],
+                 wake_hz: float = DEFAULT_WAKE_HZ) -> None:
         self.sims = [sims] if isinstance(sims, Simulation) else list(sims)
         if not self.sims or len({s.dt_us for s in self.sims}) != 1:
             raise ValueError("need at least one simulation, all with the same physics step")
+        if not 1.0 <= wake_hz <= 1000.0:
+            raise ValueError(f"wake rate must be 1..1000 Hz, got {wake_hz!r}")
+        self.wake_hz = wake_hz
         self.sim = self.sims[0]
         self.clock = clock
         self.endpoints = endpoints
@@ -91,17 +104,19 @@ class Runner:
         for e in self.endpoints:
             e.flush()
 
-    def _wait(self, timeout_s: float) -> None:
-        """Sleep until a datagram arrives on any endpoint's socket, or ``timeout_s`` passes."""
+    def _wait(self, timeout_s: float) -> bool:
+        """Sleep until a datagram arrives on any endpoint's socket, or ``timeout_s`` passes;
+        True if a datagram is waiting."""
         socks = [s for e in self.endpoints for s in e.sockets()]
         if not socks:
             if timeout_s > 0.0:
                 select.select([], [], [], timeout_s)
-            return
+            return False
         try:
-            select.select(socks, [], [], max(0.0, timeout_s))
+            ready, _, _ = select.select(socks, [], [], max(0.0, timeout_s))
         except InterruptedError:
-            pass
+            return False
+        return bool(ready)
 
     def _step(self, n: int) -> None:
         for s in self.sims:
@@ -123,6 +138,7 @@ class Runner:
         end_us = None if duration_s is None else sim.t_us + int(duration_s * 1e6)
         fast = self.clock.speedup is None
         max_sleep_us = dt_us if fast else max(dt_us, int(MAX_SLEEP_WALL_S * self.clock.speedup * 1e6))
+        period_us = dt_us if fast else max(dt_us, int(self.clock.speedup / self.wake_hz * 1e6))
         wall0, sim0 = wall_monotonic_s(), sim.t_us
         n = wakes = 0
         if not fast:
@@ -155,18 +171,33 @@ class Runner:
                 if due is not None and sim.t_us >= due:
                     self._io()
                     due = self._next_due_us()
-                self._step(1)
-                k += 1
+                # The steps up to the next due time, or the one whose time has come.
+                batch = 1
+                if due is not None and due > sim.t_us:
+                    batch = min(MAX_STEPS_PER_WAKE - k, -(-(due - sim.t_us) // dt_us))
+                    if end_us is not None:
+                        batch = min(batch, -(-(end_us - sim.t_us) // dt_us))
+                    while batch > 1 and self.clock.delay_s(sim.t_us + (batch - 1) * dt_us) > 0.0:
+                        batch //= 2
+                self._step(batch)
+                k += batch
             n += k
             self._io()
             if self.stop_requested or (end_us is not None and sim.t_us >= end_us):
                 break
-            # Sleep until something is due (a packet ends the sleep early).
+            # Sleep a wake period, or until something is due if that is later (a packet ends
+            # the sleep early); what falls due meanwhile goes out at its simulated time on waking.
             due = self._next_due_us()
-            wake_us = sim.t_us + max_sleep_us if due is None else min(sim.t_us + max_sleep_us, due)
+            wake_us = sim.t_us + max_sleep_us if due is None else min(sim.t_us + max_sleep_us,
+                                                                       max(due, sim.t_us + period_us))
+            if end_us is not None:
+                wake_us = min(wake_us, end_us)   # the run ends on time, not a wake period late
             delay = self.clock.delay_s(max(wake_us, sim.t_us))
-            if delay > 0.0:
-                self._wait(delay)
+            if delay > 0.0 and self._wait(delay):
+                # A packet: answer it now, at the simulated time reached (the physics is at most
+                # a wake period behind the wall), then catch up; replies do not wait for the steps.
+                for e in self.endpoints:
+                    e.poll()
         self._io()
         self.stats = RunStats(n, (sim.t_us - sim0) * 1e-6, wall_monotonic_s() - wall0, wakes)
         return self.stats

@@ -45,7 +45,15 @@ from sitl.physics.launch import (
     check_launch_request,
     separate,
 )
-from sitl.physics.model import ExternalWrench, QuadModel, StepStatus, VehicleState, step
+from sitl.physics.model import (
+    ExternalWrench,
+    QuadModel,
+    StepResult,
+    StepStatus,
+    VehicleState,
+    step,
+    steps_in_flight,
+)
 from sitl.physics.params import VehicleParams
 from sitl.physics.recoil import tube as tube_model
 from sitl.physics.rocket import RocketState, rocket_step
@@ -62,9 +70,9 @@ BATTERY_PERIOD_US = 10_000
 #: The rocket's flight (gravity and drag, smooth) is integrated with RK4 every 10 ms, not every
 #: 1 ms physics step: the same trajectory to micrometres at a tenth of the cost.
 ROCKET_PERIOD_US = 10_000
-#: The launch report follows the vehicle at 500 Hz (every touchdown at once): its figures are
-#: peaks and times of a motion that takes tenths of seconds.
-MONITOR_PERIOD_US = 2_000
+#: The launch report follows the vehicle at 400 Hz, in step with the autopilot's ticks (every
+#: touchdown at once): its figures are peaks and times of a motion that takes tenths of seconds.
+MONITOR_PERIOD_US = 2_500
 #: Pociūnai airfield near Kaunas (where the study was written): an open field.
 DEFAULT_HOME = GeoPoint(54.648056, 24.061944, 46.0)
 
@@ -359,13 +367,17 @@ class Simulation:
         self._next_battery_us = self.t_us + BATTERY_PERIOD_US
 
     def step(self, n: int = 1) -> bool:
-        """Advance ``n`` physics steps; False (and no motion) once the run has diverged."""
-        dt_us = self.dt_us
-        dt_s = dt_us * 1e-6
-        v = self.vehicle
-        world = self.world
+        """Advance ``n`` physics steps; False (and no motion) once the run has diverged.
+
+        Between the events that need a look after every step (a control tick, a
+        recoil or push, a fault, turbulence, the ground, the tube's exit, the rocket's
+        and the monitor's periods), the plain steps of a vehicle in the air run in one
+        kernel call (:func:`~sitl.physics.model.steps_in_flight`): the same floats as
+        one call per step, without the interpreter between them.
+        """
         has_ap = self.autopilot is not None
-        for _ in range(n):
+        done = 0
+        while done < n:
             if self.status is not SimulationStatus.RUNNING:
                 return False
             t_us = self.t_us
@@ -374,60 +386,123 @@ class Simulation:
                 self._next_control_us += self.control_period_us
             elif not has_ap and t_us >= self._next_battery_us:
                 self._battery_tick()  # with an autopilot, its tick does it
-            hold = self._hold_throttle
-            throttle = hold if hold is not None and t_us < self._hold_end_us else self.throttle
-            if world.faulty:
-                throttle = world.throttles(throttle)
-            external = None
-            recoil = self._recoil
-            if recoil is not None and t_us < self._recoil_end_us:
-                # The last step of a pulse may be partial: scale the force to the overlap.
-                frac = min(1.0, (self._recoil_end_us - t_us) / dt_us)
-                external = recoil.wrench(self.state.q_wxyz, frac)
-            push = self._push = world.push(t_us, self.model.mass.mass_kg, self.model.mass.inertia_kgm2) \
-                if world.pushing else None
-            if push is not None:
-                external = push if external is None else ExternalWrench(
-                    tuple(a + b for a, b in zip(external.force_frd_n, push.force_frd_n)),
-                    tuple(a + b for a, b in zip(external.torque_frd_nm, push.torque_frd_nm)))
-            st = self.state
-            wind = None
-            if not world.calm:
-                w0 = world.wind_ned_mps
-                vel = st.vel_ned_mps
-                air = math.sqrt((vel[0] - w0[0]) ** 2 + (vel[1] - w0[1]) ** 2 + (vel[2] - w0[2]) ** 2)
-                wind = world.update(t_us, -st.pos_ned_m[2], air)
-            result = step(st, throttle, dt_s, self.model, external, wind)  # type: ignore[arg-type]
-            if result.status is StepStatus.NONFINITE:
-                self._diverged()
+            k = self._plain_steps_due(n - done)
+            if k >= 2:
+                ran = self._plain_steps(k)
+                if ran:
+                    done += ran
+                    continue
+            if not self._one_step():
                 return False
-            self.state = result.state
-            t_us = self.t_us = t_us + dt_us
-            touchdown = None
-            if result.touchdown_speed_mps is not None:
-                touchdown = judge_touchdown(t_us, result.touchdown_speed_mps,
-                                            result.touchdown_tilt_deg or 0.0, v.crash_speed_mps)
-                self.last_touchdown = touchdown
-                if touchdown.crashed:
-                    self._crashed(touchdown)
-            if self._tube_exit_us is not None and t_us >= self._tube_exit_us:
-                self._rocket_exit(t_us)
-            rocket = self.rocket
-            if rocket is not None and rocket.in_flight and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
-                rocket = self.rocket = self._fly_rocket(rocket, t_us - self._rocket_t_us)
-                self._rocket_t_us = t_us
-                if not rocket.in_flight:
-                    self.events.append(RocketImpact(rocket.pos_ned_m))
-            monitor = self.launch_monitor
-            if monitor is not None and not monitor.report.complete and (
-                    touchdown is not None or t_us >= self._monitor_due_us
-                    or (rocket is not None and not rocket.in_flight)):
-                self._monitor_due_us = t_us + MONITOR_PERIOD_US
-                monitor.update(t_us, self.state, rocket, touchdown)
-                if monitor.report.complete:
-                    self.events.append(LaunchReportComplete(monitor.report))
-                    self.events.status("Launch report: " + monitor.report.summary())
+            done += 1
         return True
+
+    def _plain_steps_due(self, limit: int) -> int:
+        """How many of the next steps need nothing but the kernel (0: the next one needs a look)."""
+        t_us, dt_us = self.t_us, self.dt_us
+        world = self.world
+        if (self.state.landed or world.faulty or world.pushing
+                or (self._hold_throttle is not None and t_us < self._hold_end_us)
+                or (self._recoil is not None and t_us < self._recoil_end_us)):
+            return 0
+        # Each event below is checked after a step: the batch ends on the step that reaches it.
+        ends = [self._next_control_us if self.autopilot is not None else self._next_battery_us]
+        if not world.calm:
+            # The air is held between its samples (100 Hz): a batch may run up to the next one.
+            held = world.wind_held_until_us()
+            if held is None or t_us >= held:
+                return 0
+            ends.append(held)
+        if self._tube_exit_us is not None:
+            ends.append(self._tube_exit_us)
+        rocket = self.rocket
+        if rocket is not None and rocket.in_flight:
+            ends.append(self._rocket_t_us + ROCKET_PERIOD_US)
+        monitor = self.launch_monitor
+        if monitor is not None and not monitor.report.complete:
+            ends.append(self._monitor_due_us)
+        k = limit
+        for end in ends:
+            k = min(k, max(1, -(-(end - t_us) // dt_us)))
+        return k
+
+    def _plain_steps(self, k: int) -> int:
+        """Run ``k`` plain steps (see :meth:`_plain_steps_due`) in one kernel call; returns how many ran
+        (0: the state stopped being finite, so the caller redoes them one by one)."""
+        self._push = None
+        wind = None if self.world.calm else self.world.wind_ned_mps
+        result, ran = steps_in_flight(self.state, self.throttle, self.dt_us * 1e-6, self.model, k, wind)
+        if result.status is StepStatus.NONFINITE:
+            return 0
+        self.state = result.state
+        self.t_us += ran * self.dt_us
+        self._after_step(result)
+        return ran
+
+    def _one_step(self) -> bool:
+        """One physics step with everything that can act on it; False if the run diverged."""
+        dt_us = self.dt_us
+        world = self.world
+        t_us = self.t_us
+        hold = self._hold_throttle
+        throttle = hold if hold is not None and t_us < self._hold_end_us else self.throttle
+        if world.faulty:
+            throttle = world.throttles(throttle)
+        external = None
+        recoil = self._recoil
+        if recoil is not None and t_us < self._recoil_end_us:
+            # The last step of a pulse may be partial: scale the force to the overlap.
+            frac = min(1.0, (self._recoil_end_us - t_us) / dt_us)
+            external = recoil.wrench(self.state.q_wxyz, frac)
+        push = self._push = world.push(t_us, self.model.mass.mass_kg, self.model.mass.inertia_kgm2) \
+            if world.pushing else None
+        if push is not None:
+            external = push if external is None else ExternalWrench(
+                tuple(a + b for a, b in zip(external.force_frd_n, push.force_frd_n)),
+                tuple(a + b for a, b in zip(external.torque_frd_nm, push.torque_frd_nm)))
+        st = self.state
+        wind = None
+        if not world.calm:
+            w0 = world.wind_ned_mps
+            vel = st.vel_ned_mps
+            air = math.sqrt((vel[0] - w0[0]) ** 2 + (vel[1] - w0[1]) ** 2 + (vel[2] - w0[2]) ** 2)
+            wind = world.update(t_us, -st.pos_ned_m[2], air)
+        result = step(st, throttle, dt_us * 1e-6, self.model, external, wind)  # type: ignore[arg-type]
+        if result.status is StepStatus.NONFINITE:
+            self._diverged()
+            return False
+        self.state = result.state
+        self.t_us = t_us + dt_us
+        self._after_step(result)
+        return True
+
+    def _after_step(self, result: StepResult) -> None:
+        """What follows a step: touchdowns, the tube's exit, the rocket's flight, the launch monitor."""
+        t_us = self.t_us
+        touchdown = None
+        if result.touchdown_speed_mps is not None:
+            touchdown = judge_touchdown(t_us, result.touchdown_speed_mps,
+                                        result.touchdown_tilt_deg or 0.0, self.vehicle.crash_speed_mps)
+            self.last_touchdown = touchdown
+            if touchdown.crashed:
+                self._crashed(touchdown)
+        if self._tube_exit_us is not None and t_us >= self._tube_exit_us:
+            self._rocket_exit(t_us)
+        rocket = self.rocket
+        if rocket is not None and rocket.in_flight and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
+            rocket = self.rocket = self._fly_rocket(rocket, t_us - self._rocket_t_us)
+            self._rocket_t_us = t_us
+            if not rocket.in_flight:
+                self.events.append(RocketImpact(rocket.pos_ned_m))
+        monitor = self.launch_monitor
+        if monitor is not None and not monitor.report.complete and (
+                touchdown is not None or t_us >= self._monitor_due_us
+                or (rocket is not None and not rocket.in_flight)):
+            self._monitor_due_us = t_us + MONITOR_PERIOD_US
+            monitor.update(t_us, self.state, rocket, touchdown)
+            if monitor.report.complete:
+                self.events.append(LaunchReportComplete(monitor.report))
+                self.events.status("Launch report: " + monitor.report.summary())
 
     def _rocket_exit(self, t_us: int) -> None:
         """The rocket leaves the tube's muzzle: its state from the vehicle's now, plus its exit speed."""

@@ -180,6 +180,13 @@ class World:
         self.wind_ned_mps = w
         return w
 
+    def wind_held_until_us(self) -> int | None:
+        """Until when (simulated µs, exclusive) :meth:`update` returns :attr:`wind_ned_mps` unchanged
+        (None: it may change at every step, a gust blowing or about to)."""
+        if "gust" in self._events or self._pending:
+            return None
+        return self._next_wind_us
+
     def steady_wind(self, altitude_m: float) -> Vec3:
         """The steady wind (no turbulence or gust; NED, m/s) at a height: what carries the rocket,
         which flies too far and too fast for the vehicle's turbulence to apply to it."""

@@ -109,3 +109,19 @@ def test_compiled_kernel_rejects_malformed_input():
         pytest.skip("the C kernel is not built here")
     with pytest.raises(ValueError, match="expected 13 values"):
         kernel.rk4_step((0.0,) * 12, W0, CMD, EXT, 0.001, (1.0,) * kernel.N_CONSTANTS)
+
+
+@pytest.mark.parametrize("engine", ["c", "python"])
+def test_many_steps_in_one_call_are_the_single_steps(default_vehicle, engine):
+    model = _model(default_vehicle, True)
+    steps = kernel.rk4_steps if engine == "c" else kernel.py_rk4_steps
+    one = kernel.rk4_step if engine == "c" else kernel.py_rk4_step
+    y = (*X0, *W0)
+    for _ in range(7):
+        y = one(y[:13], y[13:], CMD, EXT, 0.001, model.constants)
+    got, k = steps(X0, W0, CMD, EXT, 0.001, model.constants, 7)
+    assert k == 7 and got == y    # the same floats, bit for bit
+    # It stops on the step that reaches the ground: falling from 0.5 m at 10 m/s takes 50 steps.
+    low = (0.0, 0.0, -0.5, 0.0, 0.0, 10.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    got, k = steps(low, (0.0,) * 4, (0.0,) * 4, (0.0,) * 9, 0.001, model.constants, 1000)
+    assert 45 <= k <= 52 and got[2] >= 0.0

@@ -197,3 +197,45 @@ def test_the_tube_conserves_vehicle_rocket_and_exhaust_momentum(plume):
     total = j_vehicle + p_rocket + p_exhaust
     assert total == pytest.approx(gravity_j, abs=1e-3 * thrust_j)
     assert abs(p_rocket) > 10.0 and abs(gravity_j) > 0.1    # a real exchange, a real gravity term
+
+
+def test_drag_against_mach_interpolates_and_a_transonic_rise_costs_height():
+    motor = load_eng(J360)
+    flat = RocketBody(1.5, 0.054, 0.5, motor)
+    table = RocketBody(1.5, 0.054, 0.5, motor, ((0.0, 0.5), (0.8, 0.5), (1.05, 0.9), (1.5, 0.7)))
+    assert table.cd_at(0.4) == 0.5 and table.cd_at(0.925) == pytest.approx(0.7)
+    assert table.cd_at(1.25) == pytest.approx(0.8111111, rel=1e-6) and table.cd_at(3.0) == 0.7
+    # A table that is constant is the constant C_d, to the last digit of the flight.
+    same = RocketBody(1.5, 0.054, 0.5, motor, ((0.0, 0.5), (2.0, 0.5)))
+    a, b = fly_from_ground(flat, 1.5, 85.0), fly_from_ground(same, 1.5, 85.0)
+    assert a.apogee_m == b.apogee_m and a.impact_range_m == b.impact_range_m
+    # The J360 in 1.5 kg passes Mach 1 (about 1.1): the transonic rise takes height.
+    c = fly_from_ground(table, 1.5, 85.0)
+    assert a.max_mach > 1.05 and c.apogee_m < a.apogee_m - 50.0 and c.max_speed_mps < a.max_speed_mps
+
+
+def test_a_mach_table_in_the_vehicle_file(tmp_path):
+    from sitl.config import load_vehicle
+    from sitl.errors import ConfigError
+    from sitl.physics.recoil import tube
+    good = tmp_path / "good.yaml"
+    good.write_text("base: j360\nname: good\nrocket: {drag_area_mach_m2: [[0.0, 0.0011], [0.9, 0.0012], "
+                    "[1.2, 0.002]]}\n")
+    v = load_vehicle(good).vehicle
+    body = tube.body_of(v)
+    # C_d·A back from the body's reference area and C_d table, at the table's points and between.
+    assert body.area_m2 * body.cd_at(0.0) == pytest.approx(0.0011)
+    assert body.area_m2 * body.cd_at(1.2) == pytest.approx(0.002)
+    assert body.area_m2 * body.cd_at(1.05) == pytest.approx(0.0016)
+    for text, needle in (("[[0.5, 0.001], [0.4, 0.002]]", "x must increase"),
+                         ("[[0.0, -1.0]]", "must be >= 0"),
+                         ("[[0.0]]", "expected a pair"),
+                         ("0.5", "expected a list of [x, y] pairs")):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(f"base: j360\nname: bad\nrocket: {{drag_area_mach_m2: {text}}}\n")
+        with pytest.raises(ConfigError, match=r"rocket\.drag_area_mach_m2.*" + needle.replace("[", r"\[")):
+            load_vehicle(bad)
+    ballistic = tmp_path / "ballistic.yaml"
+    ballistic.write_text("base: default\nname: b\nrocket: {drag_area_mach_m2: [[0.0, 0.001]]}\n")
+    with pytest.raises(ConfigError, match="a Mach table is for a rocket with a motor"):
+        load_vehicle(ballistic)

@@ -190,3 +190,47 @@ def test_clocks_map_simulated_time_to_the_wall_and_the_link():
     assert make_clock("max").speedup is None and make_clock(4).speedup == 4.0
     with pytest.raises(ValueError):
         RealTimeClock(0.0)
+
+
+def test_batched_plain_steps_fly_exactly_the_step_by_step_trajectory(default_vehicle, monkeypatch):
+    # Takeoff, a hover, a launch (recoil pulse, the rocket's flight, the monitor), a landing:
+    # the batched run and one forced to look after every step end in the same floats.
+    from sitl.autopilot.modes import ModeId
+
+    def fly(batched: bool):
+        sim = Simulation(default_vehicle, scenario="ground", seed=5)
+        if not batched:
+            monkeypatch.setattr(sim, "_plain_steps_due", lambda limit: 0)
+        ap = sim.autopilot
+        assert ap.set_mode(ModeId.GUIDED).ok and ap.arm().ok and ap.takeoff(20.0).ok
+        sim.step(15000)
+        assert sim.launch(70.0).accepted
+        sim.step(8000)
+        assert ap.set_mode(ModeId.LAND).ok
+        sim.step(30000)
+        return sim
+    a, b = fly(True), fly(False)
+    assert a.state == b.state and a.t_us == b.t_us
+    assert a.rocket == b.rocket and a.launch_monitor.report == b.launch_monitor.report
+    assert a.state.landed and a.launch_monitor.report.complete
+
+
+def test_batched_steps_in_wind_and_turbulence_are_the_step_by_step_ones(default_vehicle, monkeypatch):
+    # The air is sampled at 100 Hz and held between samples; a gust changes it every step.
+    def fly(batched: bool):
+        sim = Simulation(default_vehicle, scenario="hover50", seed=11)
+        for name, value in (("SIM_WIND_SPD", 6.0), ("SIM_WIND_DIR", 40.0), ("SIM_WIND_TURB", 1.5)):
+            sim.params.set(name, value)
+        if not batched:
+            monkeypatch.setattr(sim, "_plain_steps_due", lambda limit: 0)
+        sim.step(3000)
+        sim.params.set("SIM_GUST_SPD", 4.0)
+        sim.params.set("SIM_GUST_TIME", 800)
+        sim.step(2000)
+        assert sim.launch(60.0).accepted
+        sim.step(5000)
+        return sim
+    a, b = fly(True), fly(False)
+    assert a.state == b.state and a.world.wind_ned_mps == b.world.wind_ned_mps
+    assert a.launch_monitor.report == b.launch_monitor.report
+    assert math.hypot(*a.world.wind_ned_mps[:2]) > 1.0

@@ -46,8 +46,12 @@ def body_of(params: VehicleParams) -> RocketBody:
     """The rocket as :mod:`~sitl.physics.rocket_flight` flies it (C_d A from ``drag_area_m2``)."""
     motor = params.rocket.motor
     assert motor is not None
-    # rocket_flight takes a diameter and a C_d; the vehicle file gives C_d·A: a unit C_d on that area.
-    return RocketBody(params.rocket.dry_mass_kg, math.sqrt(4.0 * params.rocket.drag_area_m2 / math.pi), 1.0, motor)
+    # rocket_flight takes a diameter and a C_d; the vehicle file gives C_d·A: a unit C_d on that area
+    # (a Mach table of C_d·A becomes one of C_d on the same reference area).
+    r = params.rocket
+    ref = r.drag_area_m2 or (r.drag_area_mach_m2[0][1] if r.drag_area_mach_m2 else 0.0)
+    table = tuple((m, cda / ref) for m, cda in r.drag_area_mach_m2) if ref > 0.0 else ()
+    return RocketBody(r.dry_mass_kg, math.sqrt(4.0 * ref / math.pi), 1.0, motor, table)
 
 
 def tube_phase(params: VehicleParams, u_ned: tuple[float, float, float]) -> tuple[float, float, float, float,
