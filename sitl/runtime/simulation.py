@@ -188,7 +188,7 @@ class Simulation:
         self._monitor_due_us = 0
         self.launch_monitor: LaunchMonitor | None = None
         self._recoil: RecoilForce | None = None
-        self._recoil_end_us = 0
+        self._recoil_start_us = self._recoil_end_us = 0
         self._hold_throttle: tuple[float, ...] | None = None
         self._hold_end_us = 0
         self._next_control_us = self.t_us
@@ -233,7 +233,7 @@ class Simulation:
             return ned_to_body(s.q_wxyz, (0.0, 0.0, -self.vehicle.gravity_mps2))
         fx = fy = fz = 0.0
         if self._recoil is not None and self.t_us < self._recoil_end_us:
-            fx, fy, fz = self._recoil.wrench(s.q_wxyz).force_frd_n
+            fx, fy, fz = self._recoil.wrench(s.q_wxyz, 1.0, self.t_us - self._recoil_start_us).force_frd_n
         if self._push is not None:
             e = self._push.force_frd_n
             fx, fy, fz = fx + e[0], fy + e[1], fz + e[2]
@@ -307,6 +307,7 @@ class Simulation:
             self.rocket = None
         self._monitor_due_us = self.t_us
         self._recoil = sep.recoil
+        self._recoil_start_us = self.t_us
         self._recoil_end_us = self.t_us + (sep.recoil.duration_us if sep.recoil else 0)
         self._hold_throttle = sep.hold_throttle
         self._hold_end_us = self.t_us + sep.hold_us
@@ -453,7 +454,7 @@ class Simulation:
         if recoil is not None and t_us < self._recoil_end_us:
             # The last step of a pulse may be partial: scale the force to the overlap.
             frac = min(1.0, (self._recoil_end_us - t_us) / dt_us)
-            external = recoil.wrench(self.state.q_wxyz, frac)
+            external = recoil.wrench(self.state.q_wxyz, frac, t_us - self._recoil_start_us)
         push = self._push = world.push(t_us, self.model.mass.mass_kg, self.model.mass.inertia_kgm2) \
             if world.pushing else None
         if push is not None:

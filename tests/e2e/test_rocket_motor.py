@@ -30,7 +30,8 @@ def test_the_configured_motor_fires_from_hover50_and_the_report_says_what_happen
     assert 0.05 < report["LR_TUBE_T"] < 0.15 and report["LR_PEAKF"] == pytest.approx(560.653, rel=0.01)
     assert 0.5 < report["LR_JVEH"] < 5.0            # what the vehicle felt (N·s)
     assert report["LR_RECOV"] >= 0.0 and report["LR_CRASH"] == 0.0
-    assert report["LR_APO"] > 300 and report["LR_VMAX"] > 200 and report["LR_IMPN"] > 500
+    assert report["LR_APO"] > 60 and report["LR_VMAX"] > 200 and report["LR_IMPN"] > 1000
+    assert report["LR_PITCH"] > 5.0      # the rocket's weight sliding forward in the tube
     # The rocket spoke as its own system while it flew, its speed in VFR_HUD.
     assert rocket_heartbeats and max(rocket_speeds) == pytest.approx(report["LR_VMAX"], rel=0.1)
 

@@ -118,8 +118,12 @@ def test_a_tube_launch_from_the_hover_fires_the_motor_and_the_vehicle_recovers()
     axial = friction_j - v.launcher.plume_fraction * thrust_j
     assert friction_j == pytest.approx(v.launcher.tube_friction * g_perp_n * sum(
         (v.rocket.dry_mass_kg + v.rocket.motor.mass(k * 1e-4)) * 1e-4 for k in range(int(t_exit / 1e-4))), rel=0.01)
-    expected = math.hypot(m_r * g_perp_n * t_exit, axial)  # the two are perpendicular
-    assert r.launcher_impulse_ns == pytest.approx(expected, rel=1e-6)
+    # The guide carries the rocket's weight as its propellant burns away (about 1 % over the phase).
+    support = g_perp_n * sum((v.rocket.dry_mass_kg + v.rocket.motor.mass((k + 0.5) * 1e-4)) * 1e-4
+                             for k in range(int(t_exit / 1e-4)))
+    assert support == pytest.approx(m_r * g_perp_n * t_exit, rel=0.02)
+    expected = math.hypot(support, axial)  # the two are perpendicular
+    assert r.launcher_impulse_ns == pytest.approx(expected, rel=2e-3)
     assert sim.rocket is None  # still in the tube
     while sim.rocket is None:
         sim.step(1)
@@ -131,7 +135,10 @@ def test_a_tube_launch_from_the_hover_fires_the_motor_and_the_vehicle_recovers()
     assert sim.run_until(lambda s: s.launch_monitor.report.complete, 200.0)
     r = sim.launch_monitor.report
     assert r.recovery_time_s is not None and not r.crashed
-    assert r.rocket_apogee_m > 300 and r.rocket_max_speed_mps > 200 and r.rocket_impact_ned_m is not None
+    # The rocket's weight sliding forward pitches the vehicle nose down before the exit (see the
+    # next test): it leaves below its 30°, climbs above the hover and lands kilometres out.
+    assert r.max_pitch_excursion_deg > 5.0
+    assert r.rocket_apogee_m > 60 and r.rocket_max_speed_mps > 200 and r.rocket_impact_ned_m[0] > 1000
     assert r.rocket_range_m > 500 and abs(r.rocket_impact_ned_m[1]) < 0.01 * r.rocket_range_m  # along the heading
     # A given velocity still launches impulsively (the momentum model).
     sim.reset("hover50")
@@ -175,10 +182,14 @@ def test_the_tube_conserves_vehicle_rocket_and_exhaust_momentum(plume):
     t_exit, v_exit, thrust_j, friction_j, _ = tube.tube_phase(params, u)
     body = tube.body_of(params)
     g, mu = params.gravity_mps2, params.launcher.tube_friction
-    # The vehicle's axial impulse from the recoil force the model applies.
-    f = sep.recoil.force_ned_n
-    j_vehicle = sum(f[i] * u[i] for i in range(3)) * sep.recoil.duration_us * 1e-6
-    assert j_vehicle == pytest.approx(friction_j - plume * thrust_j, rel=1e-3, abs=1e-4)
+    # The vehicle's axial impulse: the load profile the simulation applies, step by step (the last
+    # step partial), against the tube integration's friction and plume impulses.
+    rec = sep.recoil
+    j_vehicle = 0.0
+    for k, (f, _) in enumerate(rec.profile):
+        step_s = min(rec.profile_step_us, rec.duration_us - k * rec.profile_step_us) * 1e-6
+        j_vehicle += sum(f[i] * u[i] for i in range(3)) * step_s
+    assert j_vehicle == pytest.approx(friction_j - plume * thrust_j, rel=5e-3, abs=1e-3)
     # The rocket and its exhaust, integrated here.
     dt = 1e-6
     t = v = 0.0
@@ -195,7 +206,7 @@ def test_the_tube_conserves_vehicle_rocket_and_exhaust_momentum(plume):
     p_exhaust += plume * thrust_j              # the plume's share went into the airframe
     p_rocket = body.mass(t_exit) * v_exit
     total = j_vehicle + p_rocket + p_exhaust
-    assert total == pytest.approx(gravity_j, abs=1e-3 * thrust_j)
+    assert total == pytest.approx(gravity_j, abs=3e-3 * thrust_j)
     assert abs(p_rocket) > 10.0 and abs(gravity_j) > 0.1    # a real exchange, a real gravity term
 
 
@@ -239,3 +250,42 @@ def test_a_mach_table_in_the_vehicle_file(tmp_path):
     ballistic.write_text("base: default\nname: b\nrocket: {drag_area_mach_m2: [[0.0, 0.001]]}\n")
     with pytest.raises(ConfigError, match="a Mach table is for a rocket with a motor"):
         load_vehicle(ballistic)
+
+
+def test_the_rocket_sliding_forward_in_its_tube_turns_the_vehicle_more_as_it_goes():
+    # The guide carries the rocket's weight where the rocket is: from the mount to the muzzle, so
+    # the weight's moment about the vehicle's centre of mass grows with the travel (s ≈ ½ a t²).
+    from sitl.config import load_vehicle
+    from sitl.physics.launch import LaunchSettings
+    from sitl.physics.model import VehicleState
+    from sitl.physics.recoil import tube
+
+    params = load_vehicle("j360").vehicle
+    la = params.launcher
+    sep = tube.separate(VehicleState(pos_ned_m=(0.0, 0.0, -50.0)), None, LaunchSettings("tube", 0.05, 0.0, 10.0),
+                        params, 1000)
+    rec = sep.recoil
+    points = [p for _, p in rec.profile]
+    u = la.direction_frd()
+    travel = [sum((p[i] - la.mount_frd_m[i]) * u[i] for i in range(3)) for p in points]
+    assert travel[0] < 0.01 and travel[-1] == pytest.approx(la.tube_length_m, abs=0.05)
+    assert all(b >= a for a, b in zip(travel, travel[1:]))
+    # The pitch moment (level vehicle: the body frame is NED here) from the weight carried forward.
+    moments = [rec.wrench((1.0, 0.0, 0.0, 0.0), 1.0, k * rec.profile_step_us).torque_frd_nm[1]
+               for k in range(len(rec.profile))]
+    m_r, g = params.rocket.mass_kg, params.gravity_mps2
+    assert moments[-1] < moments[0] - 0.5 * m_r * g * la.tube_length_m * u[0]   # nose down, growing
+    # Through the simulation: the vehicle pitches down more than with the load held at the mount.
+    from dataclasses import replace
+
+    from sitl.runtime.simulation import Simulation
+
+    def pitch_rate(profile: bool) -> float:
+        sim = Simulation(params, scenario="hover50", autopilot=False, seed=1)
+        assert sim.launch(0.0).accepted
+        if not profile:
+            sim._recoil = replace(sim._recoil, profile=())
+        sim.step(int(rec.duration_us // 1000) + 1)
+        return sim.state.omega_frd_radps[1]
+    moving, fixed = pitch_rate(True), pitch_rate(False)
+    assert moving < fixed - 0.5

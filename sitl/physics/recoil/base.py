@@ -46,19 +46,31 @@ class RecoilForce:
     """A force on the quadcopter after separation, for ``duration_us``.
 
     Exactly one of ``force_frd_n`` (body-fixed) and ``force_ned_n`` (world-fixed)
-    is set; it acts at ``point_frd_m`` from the quadcopter's centre of mass.
+    is set; it acts at ``point_frd_m`` from the quadcopter's centre of mass.  A
+    ``profile`` instead gives both for each ``profile_step_us`` since the start,
+    ``((force_ned_n, point_frd_m), ...)``: a load that changes and moves (the rocket
+    sliding along its tube), the last entry held to the end.
     """
 
     duration_us: int
     point_frd_m: Vec3
     force_frd_n: Vec3 | None = None
     force_ned_n: Vec3 | None = None
+    profile: tuple[tuple[Vec3, Vec3], ...] = ()
+    profile_step_us: int = 1000
 
-    def wrench(self, q_wxyz: tuple[float, float, float, float], fraction: float = 1.0) -> ExternalWrench:
-        """The force and its torque about the CoM in the body frame at attitude ``q``."""
-        f = self.force_frd_n if self.force_frd_n is not None else ned_to_body(q_wxyz, self.force_ned_n)
+    def wrench(self, q_wxyz: tuple[float, float, float, float], fraction: float = 1.0,
+               elapsed_us: int = 0) -> ExternalWrench:
+        """The force and its torque about the CoM in the body frame at attitude ``q``,
+        ``elapsed_us`` after the start."""
+        point = self.point_frd_m
+        if self.profile:
+            force_ned, point = self.profile[min(elapsed_us // self.profile_step_us, len(self.profile) - 1)]
+            f = ned_to_body(q_wxyz, force_ned)
+        else:
+            f = self.force_frd_n if self.force_frd_n is not None else ned_to_body(q_wxyz, self.force_ned_n)
         f = (f[0] * fraction, f[1] * fraction, f[2] * fraction)
-        return ExternalWrench(f, cross(self.point_frd_m, f))
+        return ExternalWrench(f, cross(point, f))
 
 
 @dataclass(frozen=True, slots=True)
