@@ -157,6 +157,9 @@ class Simulation:
         self.params = ParamRegistry(owners, AUTOPILOT_ALIASES if self.autopilot is not None else ())
         if param_overrides:
             self.params.apply(param_overrides, "vehicle params")
+        #: fly the rocket with the vehicle, step by step (False: it waits where it left the launcher
+        #: until :meth:`finish_rocket`, for a study that only wants its impact: nothing else sees it)
+        self.fly_rocket_in_step = True
         self.t_us = 0
         self.reset()
 
@@ -417,7 +420,7 @@ class Simulation:
         if self._tube_exit_us is not None:
             ends.append(self._tube_exit_us)
         rocket = self.rocket
-        if rocket is not None and rocket.in_flight:
+        if rocket is not None and rocket.in_flight and self.fly_rocket_in_step:
             ends.append(self._rocket_t_us + ROCKET_PERIOD_US)
         monitor = self.launch_monitor
         if monitor is not None and not monitor.report.complete:
@@ -490,7 +493,8 @@ class Simulation:
         if self._tube_exit_us is not None and t_us >= self._tube_exit_us:
             self._rocket_exit(t_us)
         rocket = self.rocket
-        if rocket is not None and rocket.in_flight and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
+        if rocket is not None and rocket.in_flight and self.fly_rocket_in_step \
+                and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
             rocket = self.rocket = self._fly_rocket(rocket, t_us - self._rocket_t_us)
             self._rocket_t_us = t_us
             if not rocket.in_flight:

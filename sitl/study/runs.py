@@ -34,6 +34,7 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
     row: dict[str, Any] = {"point": point, "run": run, "seed": seed}
     row.update({k: inputs[k] for k in sorted(inputs)})
     sim = Simulation(cfg.vehicle, scenario=study.scenario, param_overrides=cfg.param_overrides, seed=seed)
+    sim.fly_rocket_in_step = False  # nothing sees the rocket before finish_rocket flies it to its impact
     launch: dict[str, Any] = {}
     for key, value in inputs.items():
         section, _, name = key.partition(".")
