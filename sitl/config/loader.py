@@ -19,7 +19,7 @@ import yaml
 from sitl.config.schema import VEHICLE_SCHEMA, deep_merge, validate
 from sitl.errors import ConfigError
 from sitl.physics.battery import BatteryParams
-from sitl.physics.motor import MotorError, load_eng
+from sitl.physics.motor import MotorError, load_eng, synthetic
 from sitl.physics.params import (
     AeroParams,
     FrameParams,
@@ -135,6 +135,20 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
     rec = la["recoil"]
     tube = la.get("tube") or {}
     motor = None
+    syn = rk.get("synthetic_motor")
+    if syn and rk.get("motor"):
+        problems.append("rocket.synthetic_motor: give rocket.motor (a thrust curve file) or a synthetic motor, not "
+                        "both (rocket.motor: \"\" replaces an inherited curve)")
+    elif syn:
+        try:
+            motor = synthetic(f"{syn['designation']} (synthetic)", syn["total_impulse_ns"], syn["burn_time_s"],
+                              syn["propellant_kg"], syn["total_kg"], syn["shape"])
+        except MotorError as exc:
+            problems.append(f"rocket.synthetic_motor: {exc}")
+        else:
+            if motor.total_kg >= rk["mass_kg"]:
+                problems.append(f"rocket.synthetic_motor: the motor ({motor.total_kg:g} kg) must weigh less than the "
+                                f"whole rocket (rocket.mass_kg {rk['mass_kg']:g})")
     if rk.get("motor"):
         try:
             motor = load_eng(resolve_motor_path(rk["motor"], Path(source).parent))

@@ -219,6 +219,15 @@ VEHICLE_SCHEMA = Section({
                                    doc="C_d·A (m²) against Mach, [[mach, cda], ...], interpolated, for the "
                                        "powered flight of a rocket with a motor (empty: drag_area_m2 at all speeds)"),
         "motor": Field("str", default="", doc="a RASP .eng file (shipped name or path); empty: no motor"),
+        "synthetic_motor": Section({
+            "designation": Field("str", doc="a name for it (reports say it is synthetic)"),
+            "total_impulse_ns": Field("float", gt=0.0, le=1e6),
+            "burn_time_s": Field("float", gt=0.0, le=100.0),
+            "propellant_kg": Field("float", gt=0.0),
+            "total_kg": Field("float", gt=0.0),
+            "shape": Field("str", default="flat", choices=("flat", "progressive", "regressive")),
+        }, required=False, doc="a motor with no published curve, from its impulse, burn time and shape "
+                               "(instead of rocket.motor)"),
     }),
     "launcher": Section({
         "mount_frd_m": Field("vec3", ge=-5.0, le=5.0),

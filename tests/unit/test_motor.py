@@ -289,3 +289,33 @@ def test_the_rocket_sliding_forward_in_its_tube_turns_the_vehicle_more_as_it_goe
         return sim.state.omega_frd_radps[1]
     moving, fixed = pitch_rate(True), pitch_rate(False)
     assert moving < fixed - 0.5
+
+
+def test_a_synthetic_motor_in_the_vehicle_file_says_so_and_fires(tmp_path):
+    from sitl.config import load_vehicle
+    from sitl.errors import ConfigError
+    from sitl.runtime.simulation import Simulation
+    f = tmp_path / "syn.yaml"
+    f.write_text("base: j360\nname: syn\nrocket:\n  motor: ''\n  synthetic_motor: {designation: K-class, "
+                 "total_impulse_ns: 1500, burn_time_s: 2.0, propellant_kg: 0.8, total_kg: 1.3, shape: regressive}\n")
+    v = load_vehicle(f).vehicle
+    m = v.rocket.motor
+    assert "synthetic" in m.designation and m.source == "synthetic"
+    assert m.total_impulse_ns == pytest.approx(1500.0, rel=1e-9) and m.burn_time_s == pytest.approx(2.0)
+    assert m.thrust(0.2) > m.thrust(1.8)      # regressive
+    sim = Simulation(v, scenario="hover50", seed=2)
+    out = sim.launch(0.0)
+    assert out.accepted and out.report.model == "tube" and 10.0 < out.report.rocket_speed_mps < 40.0
+    for text, needle in (("{designation: x, total_impulse_ns: 100, burn_time_s: 1, propellant_kg: 0.1, "
+                          "total_kg: 0.2, shape: boost}", "rocket.synthetic_motor.shape"),
+                         ("{designation: x, total_impulse_ns: 100, burn_time_s: 1, propellant_kg: 0.3, "
+                          "total_kg: 0.2}", "0 < propellant < total mass")):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(f"base: j360\nname: bad\nrocket: {{motor: '', synthetic_motor: {text}}}\n")
+        with pytest.raises(ConfigError, match=needle):
+            load_vehicle(bad)
+    both = tmp_path / "both.yaml"
+    both.write_text("base: j360\nname: both\nrocket: {synthetic_motor: {designation: x, total_impulse_ns: 100, "
+                    "burn_time_s: 1, propellant_kg: 0.1, total_kg: 0.2}}\n")
+    with pytest.raises(ConfigError, match="not both"):
+        load_vehicle(both)
