@@ -181,3 +181,22 @@ def test_mav_cmd_user_1_to_the_rocket_system_launches_and_bad_commands_get_resul
         stop.set()
         frames.join(3)
         gcs.close()
+
+
+def test_mavproxy_on_the_side_link_sees_the_rocket_system_and_launches_it(json_sitl):
+    from helpers.mavproxy import MavProxy
+    json_sitl("--scenario", "hover50")
+    stop = threading.Event()
+    frames = hover_frames(stop)
+    mp = MavProxy(SIDE_PORT)
+    try:
+        mp.expect(f"Detected vehicle {ROCKET_SYSID}:1", 20)
+        mp.send("long USER_1 45")
+        mp.expect("USER_1: ACCEPTED", 10)
+        mp.expect("rocket away at 45.00", 10)
+        mp.send("long USER_1 45")          # no rocket left
+        mp.expect("USER_1: DENIED", 10)
+    finally:
+        mp.close()
+        stop.set()
+        frames.join(3)
