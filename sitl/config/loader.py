@@ -134,6 +134,18 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
     aero = v.get("aero") or {}
     rec = la["recoil"]
     tube = la.get("tube") or {}
+    drag_area, drag_mach = rk["drag_area_m2"], rk["drag_area_mach_m2"]
+    if rk["diameter_m"] > 0.0:
+        # A rocketeer's description: the body's cross-section and its C_d (constant, or against Mach).
+        area = math.pi * 0.25 * rk["diameter_m"] ** 2
+        if rk["drag_coefficient"] > 0.0:
+            drag_area = rk["drag_coefficient"] * area
+        if rk["cd_mach"]:
+            drag_mach = tuple((m, cd * area) for m, cd in rk["cd_mach"])
+        if rk["drag_coefficient"] <= 0.0 and not rk["cd_mach"]:
+            problems.append("rocket.diameter_m: give rocket.drag_coefficient or rocket.cd_mach with it")
+    elif rk["drag_coefficient"] > 0.0 or rk["cd_mach"]:
+        problems.append("rocket.drag_coefficient: needs rocket.diameter_m (its reference area)")
     motor = None
     syn = rk.get("synthetic_motor")
     if syn and rk.get("motor"):
@@ -158,7 +170,7 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
             if motor.total_kg >= rk["mass_kg"]:
                 problems.append(f"rocket.motor: the motor ({motor.total_kg:g} kg) must weigh less than the whole "
                                 f"rocket (rocket.mass_kg {rk['mass_kg']:g})")
-    if rk["drag_area_mach_m2"] and motor is None:
+    if drag_mach and motor is None:
         problems.append("rocket.drag_area_mach_m2: a Mach table is for a rocket with a motor (rocket.motor); "
                         "a rocket launched at a given speed uses drag_area_m2")
     if rec["model"] == "tube" and (motor is None or not tube):
@@ -169,7 +181,7 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
         frame=FrameParams(q["arm_length_m"]),
         rotor=RotorParams(rot["thrust_coeff_n_per_radps2"], rot["torque_coeff_nm_per_radps2"],
                           rot["time_constant_s"], rot["max_speed_radps"]),
-        rocket=RocketParams(rk["mass_kg"], rk["length_m"], rk["drag_area_m2"], motor, rk["drag_area_mach_m2"]),
+        rocket=RocketParams(rk["mass_kg"], rk["length_m"], drag_area, motor, drag_mach),
         launcher=LauncherParams(la["mount_frd_m"], la["elevation_deg"], rec["model"],
                                 rec["recoil_fraction"], rec["pulse_duration_s"], rec["thesis_window_s"],
                                 la["default_velocity_mps"], tube.get("length_m", 0.0), tube.get("friction", 0.0),

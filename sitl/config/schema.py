@@ -215,6 +215,11 @@ VEHICLE_SCHEMA = Section({
         "mass_kg": Field("float", **POSITIVE),
         "length_m": Field("float", ge=0.0),
         "drag_area_m2": Field("float", ge=0.0),
+        "diameter_m": Field("float", default=0.0, ge=0.0, le=2.0,
+                            doc="with drag_coefficient (and/or cd_mach): sets drag_area_m2 = C_d·π d²/4"),
+        "drag_coefficient": Field("float", default=0.0, ge=0.0, le=5.0),
+        "cd_mach": Field("table", default=(), ge=0.0, le=5.0,
+                         doc="C_d against Mach on the diameter's area, [[mach, cd], ...] (sets drag_area_mach_m2)"),
         "drag_area_mach_m2": Field("table", default=(), ge=0.0,
                                    doc="C_d·A (m²) against Mach, [[mach, cda], ...], interpolated, for the "
                                        "powered flight of a rocket with a motor (empty: drag_area_m2 at all speeds)"),

@@ -319,3 +319,22 @@ def test_a_synthetic_motor_in_the_vehicle_file_says_so_and_fires(tmp_path):
                     "burn_time_s: 1, propellant_kg: 0.1, total_kg: 0.2}}\n")
     with pytest.raises(ConfigError, match="not both"):
         load_vehicle(both)
+
+
+def test_a_rocket_described_by_its_diameter_and_drag_coefficient(tmp_path):
+    from sitl.config import load_vehicle
+    from sitl.errors import ConfigError
+    f = tmp_path / "d.yaml"
+    f.write_text("base: j360\nname: d\nrocket: {diameter_m: 0.054, drag_coefficient: 0.45, "
+                 "cd_mach: [[0.0, 0.45], [1.1, 0.8]]}\n")
+    r = load_vehicle(f).vehicle.rocket
+    area = math.pi * 0.027 ** 2
+    assert r.drag_area_m2 == pytest.approx(0.45 * area)
+    assert [m for m, _ in r.drag_area_mach_m2] == [0.0, 1.1]
+    assert [c for _, c in r.drag_area_mach_m2] == pytest.approx([0.45 * area, 0.8 * area])
+    for text, needle in (("{diameter_m: 0.05}", "give rocket.drag_coefficient or rocket.cd_mach"),
+                         ("{drag_coefficient: 0.5}", "needs rocket.diameter_m")):
+        bad = tmp_path / "bad.yaml"
+        bad.write_text(f"base: j360\nname: bad\nrocket: {text}\n")
+        with pytest.raises(ConfigError, match=needle):
+            load_vehicle(bad)
