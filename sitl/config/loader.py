@@ -151,24 +151,17 @@ def _build(v: dict[str, Any], source: str) -> VehicleConfig:
     if syn and rk.get("motor"):
         problems.append("rocket.synthetic_motor: give rocket.motor (a thrust curve file) or a synthetic motor, not "
                         "both (rocket.motor: \"\" replaces an inherited curve)")
-    elif syn:
+    elif syn or rk.get("motor"):
+        key = "rocket.synthetic_motor" if syn else "rocket.motor"
         try:
-            motor = synthetic(f"{syn['designation']} (synthetic)", syn["total_impulse_ns"], syn["burn_time_s"],
-                              syn["propellant_kg"], syn["total_kg"], syn["shape"])
+            motor = (synthetic(f"{syn['designation']} (synthetic)", syn["total_impulse_ns"], syn["burn_time_s"],
+                               syn["propellant_kg"], syn["total_kg"], syn["shape"]) if syn
+                     else load_eng(resolve_motor_path(rk["motor"], Path(source).parent)))
         except MotorError as exc:
-            problems.append(f"rocket.synthetic_motor: {exc}")
+            problems.append(f"{key}: {exc}")
         else:
             if motor.total_kg >= rk["mass_kg"]:
-                problems.append(f"rocket.synthetic_motor: the motor ({motor.total_kg:g} kg) must weigh less than the "
-                                f"whole rocket (rocket.mass_kg {rk['mass_kg']:g})")
-    if rk.get("motor"):
-        try:
-            motor = load_eng(resolve_motor_path(rk["motor"], Path(source).parent))
-        except MotorError as exc:
-            problems.append(f"rocket.motor: {exc}")
-        else:
-            if motor.total_kg >= rk["mass_kg"]:
-                problems.append(f"rocket.motor: the motor ({motor.total_kg:g} kg) must weigh less than the whole "
+                problems.append(f"{key}: the motor ({motor.total_kg:g} kg) must weigh less than the whole "
                                 f"rocket (rocket.mass_kg {rk['mass_kg']:g})")
     if drag_mach and motor is None:
         problems.append("rocket.drag_area_mach_m2: a Mach table is for a rocket with a motor (rocket.motor); "

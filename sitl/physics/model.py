@@ -178,14 +178,7 @@ def step(state: VehicleState, throttle: Sequence[float], dt_s: float, model: Qua
         if not _can_lift(state.q_wxyz, (force[0] + e[0], force[1] + e[1], force[2] + e[2]), model.weight_n):
             # Resting on the ground: only the rotors move.
             return StepResult(state._replace(rotor_radps=w_end))
-    x = kernel.rk4_step(state.as_x13(), state.rotor_radps, cmd, e, dt_s, model.constants)
-    if not math.isfinite(sum(x)):
-        return StepResult(state, StepStatus.NONFINITE)
-    new = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
-                       (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
-    if x[2] >= 0.0:
-        return _touch_ground(new, state)
-    return StepResult(new)
+    return _result(kernel.rk4_step(state.as_x13(), state.rotor_radps, cmd, e, dt_s, model.constants), state)
 
 
 def steps_in_flight(state: VehicleState, throttle: Sequence[float], dt_s: float, model: QuadModel, n: int,
@@ -199,13 +192,19 @@ def steps_in_flight(state: VehicleState, throttle: Sequence[float], dt_s: float,
     cmd = commanded_speeds(throttle, rotors.max_speed_radps)
     wind = model.params.aero.wind_ned_mps if wind_ned_mps is None else wind_ned_mps
     x, k = kernel.rk4_steps(state.as_x13(), state.rotor_radps, cmd, (*_NO_WRENCH, *wind), dt_s, model.constants, n)
+    return _result(x, state), k
+
+
+def _result(x: Sequence[float], before: VehicleState) -> StepResult:
+    """The kernel's 17 numbers as the step's result: the new state, on the ground if it got
+    there, or ``before`` kept if the numbers are not finite."""
     if not math.isfinite(sum(x)):
-        return StepResult(state, StepStatus.NONFINITE), k
+        return StepResult(before, StepStatus.NONFINITE)
     new = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
                        (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
     if x[2] >= 0.0:
-        return _touch_ground(new, state), k
-    return StepResult(new), k
+        return _touch_ground(new, before)
+    return StepResult(new)
 
 
 def _can_lift(q: Quat, force_frd_n: Vec3, weight_n: float) -> bool:

@@ -128,6 +128,17 @@ def rail_acceleration(t_s: float, body: RocketBody, u_ned: Vec3, g: float, frict
     return max(a, 0.0) if t_s < body.motor.burn_time_s else a
 
 
+def rail_step(t_s: float, s_m: float, sd_mps: float, dt_s: float, body: RocketBody, u_ned: Vec3, g: float,
+              friction: float) -> tuple[float, float]:
+    """One step along the rail, (s, s') → (s, s') after ``dt_s``: RK4 on s'' = a(t), whose
+    acceleration depends on time alone (the thrust curve and the burning mass)."""
+    a1 = rail_acceleration(t_s, body, u_ned, g, friction)
+    a2 = rail_acceleration(t_s + 0.5 * dt_s, body, u_ned, g, friction)
+    a4 = rail_acceleration(t_s + dt_s, body, u_ned, g, friction)
+    return (s_m + dt_s * sd_mps + dt_s * dt_s / 6.0 * (a1 + 2 * a2),
+            sd_mps + dt_s / 6.0 * (a1 + 4 * a2 + a4))
+
+
 def fly_from_ground(body: RocketBody, rail_length_m: float, elevation_deg: float, heading_deg: float = 0.0,
                     friction: float = 0.0, g: float = 9.80665, wind_ned_mps: Vec3 = (0.0, 0.0, 0.0),
                     dt_s: float = 0.001, max_time_s: float = 600.0) -> FlightResult:
@@ -139,11 +150,7 @@ def fly_from_ground(body: RocketBody, rail_length_m: float, elevation_deg: float
     while s < rail_length_m:
         if t > body.motor.burn_time_s and sd <= 0.0:
             raise ValueError("the motor cannot lift the rocket off the rail")
-        a1 = rail_acceleration(t, body, u, g, friction)
-        a2 = rail_acceleration(t + 0.5 * dt_s, body, u, g, friction)
-        a4 = rail_acceleration(t + dt_s, body, u, g, friction)
-        s_new = s + dt_s * sd + dt_s * dt_s / 6.0 * (a1 + 2 * a2)
-        sd_new = sd + dt_s / 6.0 * (a1 + 4 * a2 + a4)
+        s_new, sd_new = rail_step(t, s, sd, dt_s, body, u, g, friction)
         if s_new >= rail_length_m:
             frac = (rail_length_m - s) / (s_new - s) if s_new > s else 1.0
             t += frac * dt_s

@@ -374,8 +374,8 @@ class Simulation:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged.
 
         Between the events that need a look after every step (a control tick, a
-        recoil or push, a fault, turbulence, the ground, the tube's exit, the rocket's
-        and the monitor's periods), the plain steps of a vehicle in the air run in one
+        recoil or push, a fault, a wind sample or a gust, the ground, the tube's exit,
+        the rocket's and the monitor's periods), the plain steps of a vehicle in the air run in one
         kernel call (:func:`~sitl.physics.model.steps_in_flight`): the same floats as
         one call per step, without the interpreter between them.
         """

@@ -39,7 +39,7 @@ from sitl.physics.recoil.base import (
     split_bodies,
 )
 from sitl.physics.rocket import RocketState
-from sitl.physics.rocket_flight import RocketBody, rail_acceleration
+from sitl.physics.rocket_flight import RocketBody, rail_step
 
 NAME = "tube"
 SUMMARY = "the rocket's own motor (a thrust curve) drives it out of a launch tube; the vehicle feels the guide, friction and plume"
@@ -73,11 +73,7 @@ def tube_phase(params: VehicleParams, u_ned: tuple[float, float, float],
     while s < length:
         if t > body.motor.burn_time_s + 1.0:
             raise ValueError("the motor cannot push the rocket out of the tube")
-        a1 = rail_acceleration(t, body, u_ned, g, mu)
-        a2 = rail_acceleration(t + 0.5 * dt, body, u_ned, g, mu)
-        a4 = rail_acceleration(t + dt, body, u_ned, g, mu)
-        s_new = s + dt * sd + dt * dt / 6.0 * (a1 + 2 * a2)
-        sd_new = sd + dt / 6.0 * (a1 + 4 * a2 + a4)
+        s_new, sd_new = rail_step(t, s, sd, dt, body, u_ned, g, mu)
         f = body.motor.thrust(t + 0.5 * dt)
         frac = 1.0
         if s_new >= length:
