@@ -16,31 +16,10 @@
 #include <Python.h>
 #include <math.h>
 
+#include "_read_floats.h"
+
 #define N_CONSTANTS 44
 #define N_EXTERNAL 9
-
-static int read_floats(PyObject *seq, double *out, Py_ssize_t n, const char *what)
-{
-    PyObject *fast = PySequence_Fast(seq, what);
-    if (fast == NULL)
-        return -1;
-    if (PySequence_Fast_GET_SIZE(fast) != n) {
-        PyErr_Format(PyExc_ValueError, "%s: expected %zd values, got %zd", what, n,
-                     PySequence_Fast_GET_SIZE(fast));
-        Py_DECREF(fast);
-        return -1;
-    }
-    PyObject **items = PySequence_Fast_ITEMS(fast);
-    for (Py_ssize_t i = 0; i < n; i++) {
-        out[i] = PyFloat_AsDouble(items[i]);
-        if (out[i] == -1.0 && PyErr_Occurred()) {
-            Py_DECREF(fast);
-            return -1;
-        }
-    }
-    Py_DECREF(fast);
-    return 0;
-}
 
 /* Rotor wrench plus the external one: out = fx, fy, fz, tx, ty, tz (body frame), then the
    rotor speed sums sum(w), sum(w x), sum(w y) the rotor drag needs. */

@@ -15,6 +15,8 @@
 #include <Python.h>
 #include <math.h>
 
+#include "_read_floats.h"
+
 #define N_TARGET 16
 #define N_STATE 13
 #define N_GAINS 42
@@ -26,28 +28,6 @@
 #define V_POS 0
 #define V_OTHER 1
 #define V_THRUST 2
-
-static int read_floats(PyObject *seq, double *out, Py_ssize_t n, const char *what)
-{
-    PyObject *fast = PySequence_Fast(seq, what);
-    if (fast == NULL)
-        return -1;
-    if (PySequence_Fast_GET_SIZE(fast) != n) {
-        PyErr_Format(PyExc_ValueError, "%s: expected %zd values, got %zd", what, n, PySequence_Fast_GET_SIZE(fast));
-        Py_DECREF(fast);
-        return -1;
-    }
-    PyObject **items = PySequence_Fast_ITEMS(fast);
-    for (Py_ssize_t i = 0; i < n; i++) {
-        out[i] = PyFloat_AsDouble(items[i]);
-        if (out[i] == -1.0 && PyErr_Occurred()) {
-            Py_DECREF(fast);
-            return -1;
-        }
-    }
-    Py_DECREF(fast);
-    return 0;
-}
 
 static double dmin(double a, double b) { return a < b ? a : b; }
 static double dmax(double a, double b) { return a > b ? a : b; }
