@@ -350,8 +350,8 @@ def _ardupilot_json(args: argparse.Namespace, cfg: VehicleConfig, home: GeoPoint
         serve,
         wall_rate,
     )
-    from sitl.backends.side_link import SideLink
     from sitl.mavlink.dialect import ROCKET_SYSID_OFFSET
+    from sitl.mavlink.side_link import SideLink
     from sitl.runtime.clock import wall_monotonic_s
 
     if args.count != 1:

@@ -43,7 +43,7 @@ from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR
 from sitl.runtime.simulation import Simulation
 
 if TYPE_CHECKING:
-    from sitl.backends.side_link import SideLink
+    from sitl.mavlink.side_link import SideLink
 
 log = logging.getLogger(__name__)
 
@@ -172,7 +172,7 @@ def serve(backend: JsonBackend, host: str, port: int, stop: Callable[[], bool],
           side: "SideLink | None" = None) -> None:
     """Answer servo packets on ``host:port`` (replying to each sender) until ``stop()``.
 
-    With a side link (:mod:`sitl.backends.side_link`) its commands are read as they
+    With a side link (:mod:`sitl.mavlink.side_link`) its commands are read as they
     arrive, and it speaks after every frame (its periods are simulated time).
     """
     with socket.socket(socket.AF_INET6 if ":" in host else socket.AF_INET, socket.SOCK_DGRAM) as sock:

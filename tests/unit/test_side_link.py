@@ -8,9 +8,9 @@ import struct
 import pytest
 
 from sitl.backends.ardupilot_json import JsonBackend
-from sitl.backends.side_link import SideLink
 from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET, new_codec
 from sitl.mavlink.link import Link
+from sitl.mavlink.side_link import SideLink
 from sitl.mavlink.transport import MemoryTransport
 from sitl.runtime.simulation import Simulation
 

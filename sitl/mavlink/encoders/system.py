@@ -19,13 +19,14 @@ NAMED_VALUE_FLOAT[E_TOT].value`` in MAVProxy)::
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Protocol
 
 from sitl.autopilot.modes import MODE_CLASSES, ModeId
 from sitl.mavlink import extra_messages as X
 from sitl.mavlink.dialect import MAV as M
 from sitl.mavlink.encoders.fields import deg_e7, i32
 from sitl.mavlink.services.base import Context
+from sitl.physics.energy import Energy
 
 CAPABILITIES = (M.MAV_PROTOCOL_CAPABILITY_MISSION_INT | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
                 | M.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | M.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
@@ -59,16 +60,27 @@ def autopilot_version(ctx: Context) -> Any:
                                                [0] * 8, 0, 0, ctx.sysid)
 
 
-def named_float(ctx: Context, name: str, value: float) -> Any:
+class Stamped(Protocol):
+    """What a message needs of its context for its time stamp (a Context has it)."""
+
+    @property
+    def time_boot_ms(self) -> int: ...
+
+
+def named_float(ctx: Stamped, name: str, value: float) -> Any:
     """A NAMED_VALUE_FLOAT (name ≤ 10 characters)."""
     return M.MAVLink_named_value_float_message(ctx.time_boot_ms, name.encode("ascii")[:10], float(value))
 
 
-def energy(ctx: Context) -> list[Any]:
-    e = ctx.vehicle.energy()
+def energy_messages(ctx: Stamped, e: Energy) -> list[Any]:
+    """The energy as NAMED_VALUE_FLOATs: E_KIN, E_POT, E_ROT, E_TOT (J), E_SPEC (J/kg)."""
     return [named_float(ctx, n, v) for n, v in (("E_KIN", e.kinetic_j), ("E_POT", e.potential_j),
                                                  ("E_ROT", e.rotational_j), ("E_TOT", e.total_j),
                                                  ("E_SPEC", e.specific_j_per_kg))]
+
+
+def energy(ctx: Context) -> list[Any]:
+    return energy_messages(ctx, ctx.vehicle.energy())
 
 
 def available_modes(index: int) -> list[Any]:

@@ -11,8 +11,12 @@ from __future__ import annotations
 
 import math
 
-from sitl.mavlink.dialect import MAV, MAV_TYPE_ROCKET, ROCKET_SYSID_OFFSET
-from sitl.mavlink.encoders.fields import i16, i32
+from sitl.mavlink.dialect import MAV, ROCKET_SYSID_OFFSET
+from sitl.mavlink.encoders.rocket import (
+    rocket_heading_cdeg,
+    rocket_heartbeat,
+    rocket_position,
+)
 from sitl.mavlink.services.base import Context, Out, Service
 
 POSITION_PERIOD_US = 100_000
@@ -48,23 +52,18 @@ class RocketService(Service):
         out = []
         if ctx.sim_us >= self._next_hb_us:
             self._next_hb_us = ctx.sim_us + HEARTBEAT_PERIOD_US
-            status = MAV.MAV_STATE_ACTIVE if rocket.in_flight else MAV.MAV_STATE_STANDBY
-            out.append(Out(MAV.MAVLink_heartbeat_message(MAV_TYPE_ROCKET, MAV.MAV_AUTOPILOT_GENERIC,
-                                                          0, 0, status, 3), sysid=sysid))
+            out.append(Out(rocket_heartbeat(rocket.in_flight), sysid=sysid))
         if ctx.sim_us >= self._next_pos_us or not rocket.in_flight:
             self._next_pos_us = ctx.sim_us + POSITION_PERIOD_US
             veh = ctx.vehicle
-            g = veh.local.ned_to_geodetic(rocket.pos_ned_m)
             v = rocket.vel_ned_mps if rocket.in_flight else (0.0, 0.0, 0.0)
-            hdg = int(round(math.degrees(math.atan2(v[1], v[0])) % 360 * 100)) % 36000
             speed = math.sqrt(v[0] ** 2 + v[1] ** 2 + v[2] ** 2)
+            alt_amsl = veh.local.ned_to_geodetic(rocket.pos_ned_m).alt_m
             # VFR_HUD for its speed: airspeed and groundspeed (m/s), heading, altitude AMSL, climb.
-            out.append(Out(MAV.MAVLink_vfr_hud_message(speed, math.hypot(v[0], v[1]), hdg // 100, 0, g.alt_m, -v[2]),
-                           sysid=sysid))
-            out.append(Out(MAV.MAVLink_global_position_int_message(
-                ctx.time_boot_ms, i32(g.lat_deg * 1e7), i32(g.lon_deg * 1e7),
-                i32(g.alt_m * 1000), i32((-rocket.pos_ned_m[2] + veh.home_ned_m[2]) * 1000),
-                i16(v[0] * 100), i16(v[1] * 100), i16(v[2] * 100), hdg), sysid=sysid))
+            out.append(Out(MAV.MAVLink_vfr_hud_message(speed, math.hypot(v[0], v[1]), rocket_heading_cdeg(v) // 100,
+                                                       0, alt_amsl, -v[2]), sysid=sysid))
+            out.append(Out(rocket_position(ctx.time_boot_ms, veh.local, rocket.pos_ned_m, v,
+                                           -rocket.pos_ned_m[2] + veh.home_ned_m[2]), sysid=sysid))
         if not rocket.in_flight:
             self._done = True
         return out

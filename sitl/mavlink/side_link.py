@@ -34,8 +34,9 @@ from sitl.autopilot.events import (
     Severity,
     StatusText,
 )
-from sitl.mavlink.dialect import MAV, MAV_CMD_RESET, MAV_TYPE_ROCKET
-from sitl.mavlink.encoders.fields import i16, i32
+from sitl.mavlink.dialect import MAV, MAV_CMD_RESET
+from sitl.mavlink.encoders.rocket import rocket_heartbeat, rocket_position
+from sitl.mavlink.encoders.system import energy_messages
 from sitl.mavlink.link import Link
 from sitl.mavlink.services.base import statustext
 from sitl.mavlink.services.command import RESET_SCENARIOS
@@ -127,32 +128,19 @@ class SideLink:
         due = self._due
         if t >= due["hb"]:
             due["hb"] = t + HEARTBEAT_US
-            flying = sim.rocket is not None and sim.rocket.in_flight
-            self._send(MAV.MAVLink_heartbeat_message(
-                MAV_TYPE_ROCKET, MAV.MAV_AUTOPILOT_GENERIC, 0, 0,
-                MAV.MAV_STATE_ACTIVE if flying else MAV.MAV_STATE_STANDBY, 3))
+            self._send(rocket_heartbeat(sim.rocket is not None and sim.rocket.in_flight))
         if t >= due["pos"]:
             due["pos"] = t + POSITION_US
-            self._send(self._position(stamp.time_boot_ms))
+            r = sim.rocket
+            if r is not None:
+                pos, vel = r.pos_ned_m, (r.vel_ned_mps if r.in_flight else (0.0, 0.0, 0.0))
+            else:   # on the vehicle (or in its tube)
+                pos, vel = sim.state.pos_ned_m, sim.state.vel_ned_mps
+            self._send(rocket_position(stamp.time_boot_ms, sim.sensors.local, pos, vel, -pos[2]))
         if t >= due["energy"]:
             due["energy"] = t + ENERGY_US
-            e = sim.energy()
-            for name, v in (("E_KIN", e.kinetic_j), ("E_POT", e.potential_j), ("E_ROT", e.rotational_j),
-                            ("E_TOT", e.total_j), ("E_SPEC", e.specific_j_per_kg)):
-                self._send(MAV.MAVLink_named_value_float_message(stamp.time_boot_ms, name.encode(), v))
-
-    def _position(self, time_boot_ms: int) -> Any:
-        sim = self.sim
-        r = sim.rocket
-        if r is not None:
-            pos, vel = r.pos_ned_m, (r.vel_ned_mps if r.in_flight else (0.0, 0.0, 0.0))
-        else:   # on the vehicle (or in its tube)
-            pos, vel = sim.state.pos_ned_m, sim.state.vel_ned_mps
-        g = sim.sensors.local.ned_to_geodetic(pos)
-        hdg = int(round(math.degrees(math.atan2(vel[1], vel[0])) % 360 * 100)) % 36000
-        return MAV.MAVLink_global_position_int_message(
-            time_boot_ms, i32(g.lat_deg * 1e7), i32(g.lon_deg * 1e7), i32(g.alt_m * 1000), i32(-pos[2] * 1000),
-            i16(vel[0] * 100), i16(vel[1] * 100), i16(vel[2] * 100), hdg)
+            for m in energy_messages(stamp, sim.energy()):
+                self._send(m)
 
     def status(self, text: str, severity: int = Severity.INFO) -> None:
         """A STATUSTEXT from the rocket's system now."""
