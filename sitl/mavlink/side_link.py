@@ -123,7 +123,7 @@ class SideLink:
                     self.on_text(ev.text)
             elif isinstance(ev, (LaunchEvent, LaunchReportComplete)):
                 self.launches += isinstance(ev, LaunchEvent)
-                for m in launch_report_messages(stamp, ev.report):  # type: ignore[arg-type]
+                for m in launch_report_messages(stamp, ev.report):
                     self._send(m)
         due = self._due
         if t >= due["hb"]:

@@ -38,7 +38,7 @@ from sitl.autopilot.events import (
 )
 from sitl.mavlink.dialect import MAV
 from sitl.mavlink.encoders import ENCODERS
-from sitl.mavlink.encoders.system import named_float
+from sitl.mavlink.encoders.system import Stamped, named_float
 from sitl.mavlink.services.base import Context, Out, Service, statustext
 from sitl.mavlink.services.mission import mission_current_message
 
@@ -47,7 +47,7 @@ LAUNCH_BURST = (MAV.MAVLINK_MSG_ID_LOCAL_POSITION_NED, MAV.MAVLINK_MSG_ID_GLOBAL
                 MAV.MAVLINK_MSG_ID_HIGHRES_IMU, MAV.MAVLINK_MSG_ID_SIM_STATE)
 
 
-def launch_report_messages(ctx: Context, report: Any) -> list[Any]:
+def launch_report_messages(ctx: Stamped, report: Any) -> list[Any]:
     """The report as NAMED_VALUE_FLOATs (see the module docstring)."""
     r = report
     values = [("LR_VR", r.rocket_speed_mps), ("LR_QSPEED", r.quad_speed_mps),
