@@ -12,12 +12,12 @@ the ground-station port ``udp:127.0.0.1:14550 + 10·N``, where ArduPilot's MAVPr
 * the energy NAMED_VALUE_FLOATs (``E_KIN`` … ``E_SPEC``) at 2 Hz;
 * the simulation's STATUSTEXTs (the launcher firing, the launch, a crash) and the
   launch report (``LR_*``, as on the main link) at the launch and when it is final;
-* ``COMMAND_LONG`` ``MAV_CMD_USER_1`` to system ``101 + N``: launch at param1 m/s
-  (0 or NaN: the configured motor, or the launcher's default velocity), answered
-  with COMMAND_ACK (ACCEPTED, or DENIED with a STATUSTEXT saying why); any other
-  ``MAV_CMD_USER_2`` resets the scenario (param1 0 the current one, 1 ``ground``, 2
-  ``hover50``), which ArduPilot sees as its physics' timestamp going back; any other
-  command to it is UNSUPPORTED. Messages for other systems are not ours.
+* ``COMMAND_LONG`` to system ``101 + N``: ``MAV_CMD_USER_1`` launches at param1 m/s
+  (0 or NaN: the configured motor, or ``LNCH_VEL``), answered with COMMAND_ACK
+  (ACCEPTED, or DENIED with a STATUSTEXT saying why); ``MAV_CMD_USER_2`` resets the
+  scenario (param1 0 the current one, 1 ``ground``, 2 ``hover50``), which ArduPilot
+  sees as its physics' timestamp going back; any other command is UNSUPPORTED.
+  Messages for other systems are not ours.
 
 Every period is simulated time: the physics moves only when ArduPilot sends a frame.
 """
@@ -98,7 +98,8 @@ class SideLink:
             return
         speed = float(m.param1)
         if not math.isfinite(speed) or speed == 0.0:
-            speed = 0.0 if self.sim.vehicle.rocket.motor is not None else self.sim.vehicle.launcher.default_velocity_mps
+            # As the servo trigger fires it: the motor, or LNCH_VEL (the vehicle file's default velocity).
+            speed = 0.0 if self.sim.vehicle.rocket.motor is not None else self.sim.launcher.velocity_mps
         out = self.sim.launch(speed)
         self._ack(m, MAV.MAV_RESULT_ACCEPTED if out.accepted else MAV.MAV_RESULT_DENIED, addr)
         self.tick()   # the refusal's STATUSTEXT or the launch report, at once

@@ -110,3 +110,12 @@ def test_mav_cmd_user_2_resets_the_scenario_and_arducopter_sees_time_go_back(def
     assert any(m.get_type() == "STATUSTEXT" and "Reset to scenario hover50" in m.text for m in msgs)
     doc = json.loads(backend.handle(struct.pack("<HHI16H", 18458, 1000, 301, *([1000] * 16))))
     assert doc["timestamp"] == pytest.approx(0.001) and doc["position"][2] == pytest.approx(-50.0, abs=0.01)
+
+
+def test_param1_zero_launches_at_lnch_vel_as_the_servo_trigger_does(default_vehicle):
+    sim, t, s, texts = side(default_vehicle)
+    sim.params.set("LNCH_VEL", 72.0)
+    command(t, MAV.MAV_CMD_USER_1, 0.0)
+    s.poll()
+    assert [a.result for a in sent(t) if a.get_type() == "COMMAND_ACK"] == [MAV.MAV_RESULT_ACCEPTED]
+    assert any("rocket away at 72.00" in x for x in texts)
