@@ -33,6 +33,11 @@ MOTOR_TEST_MAX_S = 600.0
 THROTTLE_PERCENT, THROTTLE_PWM, THROTTLE_PILOT = 0, 1, 2
 
 
+def pwm_to_throttle(pwm_us: float) -> float:
+    """A motor's PWM (µs) as its throttle, 1000 µs → 0, 2000 µs → 1 (not clamped)."""
+    return (pwm_us - PWM_MIN) / (PWM_MAX - PWM_MIN)
+
+
 def throttle_to_pwm(throttle: float) -> int:
     """A motor throttle 0..1 as its PWM (µs)."""
     t = 0.0 if not throttle > 0.0 else min(throttle, 1.0)
@@ -95,7 +100,7 @@ class Outputs:
         if throttle_type == THROTTLE_PERCENT:
             throttle = value / 100.0
         elif throttle_type == THROTTLE_PWM:
-            throttle = (value - PWM_MIN) / (PWM_MAX - PWM_MIN)
+            throttle = pwm_to_throttle(value)
         elif throttle_type == THROTTLE_PILOT:
             throttle = pilot_throttle
         else:

@@ -39,7 +39,7 @@ import struct
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
-from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR
+from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR, pwm_to_throttle
 from sitl.runtime.simulation import Simulation
 
 if TYPE_CHECKING:
@@ -55,7 +55,6 @@ BASE_PORT = 9002
 #: there, and ArduCopter's 400 Hz loop three.
 PHYSICS_RATE_HZ = 1200.0
 FRAME_RATE_RANGE_HZ = (50.0, 10000.0)
-PWM_MIN, PWM_MAX = 1000.0, 2000.0
 
 
 @dataclass(frozen=True, slots=True)
@@ -87,7 +86,7 @@ def motor_throttles(pwm_us: tuple[int, ...]) -> tuple[float, float, float, float
     out = [0.0, 0.0, 0.0, 0.0]
     for n in range(4):
         pwm = pwm_us[n] if n < len(pwm_us) else 0
-        out[ARDUCOPTER_TO_ROTOR[n]] = min(max((pwm - PWM_MIN) / (PWM_MAX - PWM_MIN), 0.0), 1.0)
+        out[ARDUCOPTER_TO_ROTOR[n]] = min(max(pwm_to_throttle(pwm), 0.0), 1.0)
     return (out[0], out[1], out[2], out[3])
 
 
