@@ -15,7 +15,8 @@ steps due by then run after it, so replies do not wait for them.  The
 stream messages due during a sleep go out when it ends, each at its own
 simulated time (the catch-up stops at every due time to serve the links), so
 their rates and time stamps are exact and a 10 Hz stream arrives in pairs at
-5 wakes a second.  Why so few wakes: on this project's virtual machine a wake
+5 wakes a second (at a speed-up the wakes come faster, so that no more than
+``MAX_BATCH_SIM_S`` of simulated time goes out at once).  Why so few wakes: on this project's virtual machine a wake
 costs about 1 ms of CPU by itself (the sleep, and the caches and predictors the
 interpreter finds cold after it), which is most of what a vehicle hovering at
 real time pays (``tools/bench.py``: realtime_cpu_pct).  Simulated time stays
@@ -43,6 +44,10 @@ AFAP_POLL_STEPS = 5
 #: At real time (or a fixed speed-up) the loop wakes this often a wall second when no packet
 #: arrives (``sitl --wake-hz``): 10 or more delivers each 10 Hz stream message on its own.
 DEFAULT_WAKE_HZ = 5.0
+#: ... but never lets more than this much simulated time (s) fall due in one sleep: at a speed-up
+#: the wakes come faster, so what goes out on waking stays a small burst (about 20 messages a link
+#: with the default streams; a client's socket holds about 250 before it drops datagrams).
+MAX_BATCH_SIM_S = 0.2
 #: ... and sleeps at most this long (wall seconds) when nothing is due.
 MAX_SLEEP_WALL_S = 1.0
 #: A wake runs at most this many steps before serving the links (a slow machine catching up).
@@ -138,7 +143,8 @@ class Runner:
         end_us = None if duration_s is None else sim.t_us + int(duration_s * 1e6)
         fast = self.clock.speedup is None
         max_sleep_us = dt_us if fast else max(dt_us, int(MAX_SLEEP_WALL_S * self.clock.speedup * 1e6))
-        period_us = dt_us if fast else max(dt_us, int(self.clock.speedup / self.wake_hz * 1e6))
+        period_us = dt_us if fast else max(dt_us, min(int(self.clock.speedup / self.wake_hz * 1e6),
+                                                       int(MAX_BATCH_SIM_S * 1e6)))
         wall0, sim0 = wall_monotonic_s(), sim.t_us
         n = wakes = 0
         if not fast:
