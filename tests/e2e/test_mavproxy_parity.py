@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import socket
 import time
 
 import pytest
@@ -25,6 +26,10 @@ def flying():
     sp = spawn_simulator(["--scenario", "ground", "--out", f"udp:127.0.0.1:{watch}"], port=port, speedup="5")
     mp = MavProxy(port, extra=[f"--default-modules={MODULES}"])
     obs = VehicleClient(f"udpin:127.0.0.1:{watch}")
+    # The observer reads only when asked, after sleeps of up to 1.5 s (7.5 s simulated): give its
+    # socket room for that much telemetry, or the kernel drops the newest datagrams and _latest()
+    # reads an old altitude.
+    obs.conn.port.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 * 1024 * 1024)
     yield mp, obs
     obs.close()
     mp.close()
