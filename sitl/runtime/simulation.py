@@ -390,6 +390,11 @@ class Simulation:
                 self._next_control_us += self.control_period_us
             elif not has_ap and t_us >= self._next_battery_us:
                 self._battery_tick()  # with an autopilot, its tick does it
+            world = self.world
+            if not world.calm:
+                held = world.wind_held_until_us()
+                if held is not None and t_us >= held:
+                    self._sample_wind()  # due now: sampled before the batch that flies through it
             k = self._plain_steps_due(n - done)
             if k >= 2:
                 ran = self._plain_steps(k)
@@ -465,12 +470,7 @@ class Simulation:
                 tuple(a + b for a, b in zip(external.force_frd_n, push.force_frd_n)),
                 tuple(a + b for a, b in zip(external.torque_frd_nm, push.torque_frd_nm)))
         st = self.state
-        wind = None
-        if not world.calm:
-            w0 = world.wind_ned_mps
-            vel = st.vel_ned_mps
-            air = math.sqrt((vel[0] - w0[0]) ** 2 + (vel[1] - w0[1]) ** 2 + (vel[2] - w0[2]) ** 2)
-            wind = world.update(t_us, -st.pos_ned_m[2], air)
+        wind = None if world.calm else self._sample_wind()
         result = step(st, throttle, dt_us * 1e-6, self.model, external, wind)  # type: ignore[arg-type]
         if result.status is StepStatus.NONFINITE:
             self._diverged()
@@ -479,6 +479,15 @@ class Simulation:
         self.t_us = t_us + dt_us
         self._after_step(result)
         return True
+
+    def _sample_wind(self) -> Vec3:
+        """The wind at this step (the world samples it at its own rate and holds it between), from
+        the vehicle's height and its speed through the air (the turbulence's length scales)."""
+        world, st = self.world, self.state
+        w0 = world.wind_ned_mps
+        vel = st.vel_ned_mps
+        air = math.sqrt((vel[0] - w0[0]) ** 2 + (vel[1] - w0[1]) ** 2 + (vel[2] - w0[2]) ** 2)
+        return world.update(self.t_us, -st.pos_ned_m[2], air)
 
     def _after_step(self, result: StepResult) -> None:
         """What follows a step: touchdowns, the tube's exit, the rocket's flight, the launch monitor."""

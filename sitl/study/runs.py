@@ -22,8 +22,9 @@ from sitl.study.spec import Study, run_seed
 OUTCOMES = ("launched", "recovered", "recovery_s", "crashed", "max_tilt_deg", "alt_loss_m", "drift_m",
             "rocket_impact_n_m", "rocket_impact_e_m", "rocket_range_m", "rocket_apogee_m", "rocket_max_speed_mps",
             "sim_s")
-#: The rocket alone is integrated with this step (s) once the vehicle is done: its flight is smooth.
-ROCKET_DT_S = 0.005
+#: The rocket alone is integrated with this step (s) once the vehicle is done: its flight is smooth
+#: (measured: impact points within 5 mm of a 1 ms step's over a 1 km range; the wind is held over a step).
+ROCKET_DT_S = 0.02
 ROCKET_MAX_S = 600.0
 
 

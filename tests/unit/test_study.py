@@ -119,3 +119,26 @@ def test_statistics_against_a_hand_computation():
     p = point_summary(0, {}, 3, rows)
     assert p["completed"] == 3 and p["launched"] == 2 and p["recovered_fraction"] == 0.5 and p["crashed"] == 1
     assert p["recovery_s"]["max"] == 1.0 and p["alt_loss_m"]["max"] == 50.0
+
+
+def test_the_studys_rocket_step_lands_where_a_fine_step_does():
+    """finish_rocket at the study's 20 ms step against 1 ms: a 200 m/s shot in an 8 m/s wind
+    (about 1 km of flight) lands within a centimetre, far below any study's dispersion."""
+    from sitl.runtime.simulation import Simulation
+    from sitl.study.runs import ROCKET_DT_S
+
+    impacts = []
+    for dt_s in (0.001, ROCKET_DT_S):
+        sim = Simulation(load_vehicle("default").vehicle, scenario="hover50", seed=3)
+        sim.fly_rocket_in_step = False
+        sim.params.set("SIM_WIND_SPD", 8.0)
+        sim.params.set("SIM_WIND_DIR", 250.0)
+        sim.run_for(0.2)
+        assert sim.launch(200.0, model="momentum").accepted
+        sim.run_for(0.1)
+        rocket = sim.finish_rocket(dt_s, 600.0)
+        assert rocket is not None and not rocket.in_flight and rocket.pos_ned_m[2] == 0.0
+        impacts.append(rocket.pos_ned_m)
+    fine, coarse = impacts
+    assert math.hypot(fine[0], fine[1]) > 500.0
+    assert math.hypot(coarse[0] - fine[0], coarse[1] - fine[1]) < 0.01
