@@ -512,11 +512,19 @@ class Simulation:
         if monitor is not None and not monitor.report.complete and (
                 touchdown is not None or t_us >= self._monitor_due_us
                 or (rocket is not None and not rocket.in_flight)):
-            self._monitor_due_us = t_us + MONITOR_PERIOD_US
+            self._monitor_due_us = self._next_monitor_us(t_us)
             monitor.update(t_us, self.state, rocket, touchdown)
             if monitor.report.complete:
                 self.events.append(LaunchReportComplete(monitor.report))
                 self.events.status("Launch report: " + monitor.report.summary())
+
+    def _next_monitor_us(self, t_us: int) -> int:
+        """When the launch monitor looks next: on the control ticks' grid (both 400 Hz), so that the
+        steps between two ticks stay one kernel batch instead of being split where the monitor looks."""
+        due = self._next_control_us if self.autopilot is not None else t_us + MONITOR_PERIOD_US
+        while due <= t_us:
+            due += MONITOR_PERIOD_US
+        return due
 
     def _rocket_exit(self, t_us: int) -> None:
         """The rocket leaves the tube's muzzle: its state from the vehicle's now, plus its exit speed."""
