@@ -55,9 +55,11 @@ def tilt_deg(q: Quat) -> float:
 def within_recovery(pos: Vec3, vel: Vec3, q: Quat, point: Vec3, tilt0_deg: float = 0.0) -> bool:
     """The instantaneous part of the recovery criterion (``tilt0_deg``: the tilt before the launch,
     which the allowed tilt adds to)."""
-    dh = math.hypot(pos[0] - point[0], pos[1] - point[1])
+    # Written out, as sitl/runtime/_quiet.c has it (math.hypot's algorithm differs between versions).
+    a, b = pos[0] - point[0], pos[1] - point[1]
+    dh = math.sqrt(a * a + b * b)
     dv = abs(pos[2] - point[2])
-    speed = math.sqrt(vel[0] ** 2 + vel[1] ** 2 + vel[2] ** 2)
+    speed = math.sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2])
     return (dh <= RECOVERY_RADIUS_M and dv <= RECOVERY_ALT_M and speed <= RECOVERY_SPEED_MPS
             and tilt_deg(q) <= RECOVERY_TILT_DEG + max(tilt0_deg, 0.0))
 

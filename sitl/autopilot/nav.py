@@ -54,7 +54,8 @@ class PathFollower:
         if self.done:
             return self.end, (0.0, 0.0, 0.0)
         carrot = self.position()
-        lag = math.sqrt(sum((a - b) ** 2 for a, b in zip(carrot, vehicle_pos)))
+        d0, d1, d2 = carrot[0] - vehicle_pos[0], carrot[1] - vehicle_pos[1], carrot[2] - vehicle_pos[2]
+        lag = math.sqrt(d0 * d0 + d1 * d1 + d2 * d2)  # written out, as _quiet.c has it
         remaining = self.length_m - self.s_m
         target = min(self.v_max, math.sqrt(2.0 * self.a_max * remaining))
         if lag > LEASH_M:

@@ -26,6 +26,12 @@ from sitl.runtime.touchdown import Touchdown
 
 #: stop watching this long after the launch if nothing else ended the report
 OBSERVATION_LIMIT_S = 120.0
+#: The launch report follows the vehicle at 400 Hz, in step with the autopilot's ticks (every
+#: touchdown at once): its figures are peaks and times of a motion that takes tenths of seconds.
+MONITOR_PERIOD_US = 2_500
+#: The rocket's flight (gravity and drag, smooth) is integrated with RK4 every 10 ms, not every
+#: 1 ms physics step: the same trajectory to micrometres at a tenth of the cost.
+ROCKET_PERIOD_US = 10_000
 
 
 @dataclass
@@ -142,7 +148,7 @@ class LaunchMonitor:
         r.max_pitch_excursion_deg = max(r.max_pitch_excursion_deg, math.degrees(abs(pitch - self._pitch0)))
         r.max_tilt_deg = max(r.max_tilt_deg, tilt_deg(state.q_wxyz))
         dn, de = state.pos_ned_m[0] - self._pos0[0], state.pos_ned_m[1] - self._pos0[1]
-        drift = math.hypot(dn, de)
+        drift = math.sqrt(dn * dn + de * de)  # as _quiet.c has it
         r.max_drift_m = max(r.max_drift_m, drift)
         alt_err = state.altitude_m - r.launch_altitude_m
         r.max_altitude_loss_m = max(r.max_altitude_loss_m, -alt_err)

@@ -74,6 +74,12 @@ class Launcher:
         self._armed_trigger = on
         return fire
 
+    def quiet(self, servo_us: list[int], relays: list[bool]) -> bool:
+        """True when :meth:`triggered` would return False and change nothing (the output is as it was)."""
+        ch, pwm, relay = self._wiring
+        on = (0 < ch <= len(servo_us) and servo_us[ch - 1] >= pwm) or (0 <= relay < len(relays) and relays[relay])
+        return on == self._armed_trigger
+
     @property
     def velocity_mps(self) -> float:
         """The velocity of a launch fired from an output (LNCH_VEL)."""

@@ -144,7 +144,7 @@ class SensorSuite:
     def _imu_mag(self, truth: VehicleState, specific_force_frd: Vec3,
                  throttle: tuple[float, ...]) -> tuple[sensors.ImuReading, Vec3]:
         noisy_imu = (self._acc_sigma > 0.0 or self._gyro_sigma > 0.0) and \
-            sum(throttle) * 0.25 > self._thr_min
+            (throttle[0] + throttle[1] + throttle[2] + throttle[3]) * 0.25 > self._thr_min
         imu = sensors.imu_reading(specific_force_frd, truth.omega_frd_radps, self._acc_bias, self._gyro_bias,
                                   self._acc_sigma, self._gyro_sigma, self._normals(6) if noisy_imu else None)
         mag = sensors.mag_reading(truth.q_wxyz, self._mag_sigma, self._normals(3) if self._mag_sigma > 0 else None)

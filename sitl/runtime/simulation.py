@@ -58,8 +58,13 @@ from sitl.physics.params import VehicleParams
 from sitl.physics.recoil import tube as tube_model
 from sitl.physics.rocket import RocketState, rocket_step
 from sitl.physics.rocket_flight import RocketBody, free_step
-from sitl.runtime import sensor_suite
-from sitl.runtime.launch_report import LaunchMonitor, LaunchReport
+from sitl.runtime import quiet, sensor_suite
+from sitl.runtime.launch_report import (
+    MONITOR_PERIOD_US,
+    ROCKET_PERIOD_US,
+    LaunchMonitor,
+    LaunchReport,
+)
 from sitl.runtime.launcher import Launcher
 from sitl.runtime.scenarios import Scenario, make_scenario
 from sitl.runtime.sensor_suite import SensorSuite
@@ -67,12 +72,6 @@ from sitl.runtime.touchdown import Touchdown, judge_touchdown
 from sitl.runtime.world import World, world_params
 
 BATTERY_PERIOD_US = 10_000
-#: The rocket's flight (gravity and drag, smooth) is integrated with RK4 every 10 ms, not every
-#: 1 ms physics step: the same trajectory to micrometres at a tenth of the cost.
-ROCKET_PERIOD_US = 10_000
-#: The launch report follows the vehicle at 400 Hz, in step with the autopilot's ticks (every
-#: touchdown at once): its figures are peaks and times of a motion that takes tenths of seconds.
-MONITOR_PERIOD_US = 2_500
 #: Pociūnai airfield near Kaunas (where the study was written): an open field.
 DEFAULT_HOME = GeoPoint(54.648056, 24.061944, 46.0)
 
@@ -160,6 +159,9 @@ class Simulation:
         #: fly the rocket with the vehicle, step by step (False: it waits where it left the launcher
         #: until :meth:`finish_rocket`, for a study that only wants its impact: nothing else sees it)
         self.fly_rocket_in_step = True
+        #: run quiet flight's ticks in C (:mod:`sitl.runtime.quiet`; the same floats as in Python)
+        self.batch_ticks = quiet.ENGINE == "c"
+        self._quiet_declined_us = -1
         self.t_us = 0
         self.reset()
 
@@ -362,13 +364,17 @@ class Simulation:
         if self.t_us >= self._next_battery_us:
             self._battery_tick()
 
-    def _battery_tick(self) -> None:
-        """The battery at 100 Hz is plenty: its time constants are minutes."""
-        dt_s = (self.t_us - self._last_battery_us) * 1e-6
-        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
+    def _battery_tick(self, t_us: int | None = None, rotor_radps: tuple[float, ...] | None = None) -> int:
+        """The battery at 100 Hz is plenty: its time constants are minutes.  ``t_us`` and
+        ``rotor_radps`` default to now (a batch of quiet ticks passes its own); returns when the next is due."""
+        t_us = self.t_us if t_us is None else t_us
+        rotor = self.state.rotor_radps if rotor_radps is None else rotor_radps
+        dt_s = (t_us - self._last_battery_us) * 1e-6
+        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, rotor)
         self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s, self.world.battery_scale)
-        self._last_battery_us = self.t_us
-        self._next_battery_us = self.t_us + BATTERY_PERIOD_US
+        self._last_battery_us = t_us
+        self._next_battery_us = t_us + BATTERY_PERIOD_US
+        return self._next_battery_us
 
     def step(self, n: int = 1) -> bool:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged.
@@ -386,6 +392,11 @@ class Simulation:
                 return False
             t_us = self.t_us
             if has_ap and t_us >= self._next_control_us:
+                if self.batch_ticks:
+                    progressed, ran = quiet.fly(self, n - done)
+                    if progressed:
+                        done += ran
+                        continue
                 self._control_tick()
                 self._next_control_us += self.control_period_us
             elif not has_ap and t_us >= self._next_battery_us:
@@ -486,8 +497,8 @@ class Simulation:
         world, st = self.world, self.state
         w0 = world.wind_ned_mps
         vel = st.vel_ned_mps
-        air = math.sqrt((vel[0] - w0[0]) ** 2 + (vel[1] - w0[1]) ** 2 + (vel[2] - w0[2]) ** 2)
-        return world.update(self.t_us, -st.pos_ned_m[2], air)
+        a, b, c = vel[0] - w0[0], vel[1] - w0[1], vel[2] - w0[2]
+        return world.update(self.t_us, -st.pos_ned_m[2], math.sqrt(a * a + b * b + c * c))
 
     def _after_step(self, result: StepResult) -> None:
         """What follows a step: touchdowns, the tube's exit, the rocket's flight, the launch monitor."""
@@ -504,19 +515,31 @@ class Simulation:
         rocket = self.rocket
         if rocket is not None and rocket.in_flight and self.fly_rocket_in_step \
                 and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
-            rocket = self.rocket = self._fly_rocket(rocket, t_us - self._rocket_t_us)
-            self._rocket_t_us = t_us
-            if not rocket.in_flight:
-                self.events.append(RocketImpact(rocket.pos_ned_m))
+            rocket = self._fly_rocket_to(t_us)
         monitor = self.launch_monitor
         if monitor is not None and not monitor.report.complete and (
                 touchdown is not None or t_us >= self._monitor_due_us
                 or (rocket is not None and not rocket.in_flight)):
-            self._monitor_due_us = self._next_monitor_us(t_us)
-            monitor.update(t_us, self.state, rocket, touchdown)
-            if monitor.report.complete:
-                self.events.append(LaunchReportComplete(monitor.report))
-                self.events.status("Launch report: " + monitor.report.summary())
+            self._look_at_launch(touchdown)
+
+    def _fly_rocket_to(self, t_us: int) -> RocketState:
+        """Fly the rocket from its last time to ``t_us`` (its impact, if it lands on the way, is an event)."""
+        assert self.rocket is not None
+        rocket = self.rocket = self._fly_rocket(self.rocket, t_us - self._rocket_t_us)
+        self._rocket_t_us = t_us
+        if not rocket.in_flight:
+            self.events.append(RocketImpact(rocket.pos_ned_m))
+        return rocket
+
+    def _look_at_launch(self, touchdown: Touchdown | None = None) -> None:
+        """The launch monitor's look at the vehicle and the rocket now (and the report, once complete)."""
+        monitor = self.launch_monitor
+        assert monitor is not None
+        self._monitor_due_us = self._next_monitor_us(self.t_us)
+        monitor.update(self.t_us, self.state, self.rocket, touchdown)
+        if monitor.report.complete:
+            self.events.append(LaunchReportComplete(monitor.report))
+            self.events.status("Launch report: " + monitor.report.summary())
 
     def _next_monitor_us(self, t_us: int) -> int:
         """When the launch monitor looks next: on the control ticks' grid (both 400 Hz), so that the

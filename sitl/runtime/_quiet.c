@@ -1,0 +1,579 @@
+/*
+ * Quiet flight in one call: Simulation.step()'s loop for a vehicle holding a point or flying a
+ * line in GUIDED, with its 400 Hz ticks (sensors, estimator, land detector, launch recovery,
+ * GUIDED's target, the cascade), the physics steps between them and the launch monitor, without
+ * the interpreter between them.  sitl/runtime/quiet.py decides when a vehicle is quiet, packs
+ * the arguments and unpacks the result; the Python path is the reference, and
+ * tests/unit/test_quiet.py checks that this gives the same floats, bit for bit.
+ *
+ * The loop stops, with everything written back as of that moment, wherever Python must look:
+ * a tick at or after stop_tick_us (the GPS, the 10 Hz checks), a tick that would see a
+ * touchdown or a recovery, the sensors' drawn normals running out, a physics segment reaching
+ * the ground or a non-finite state (not taken: Python redoes it), a launch monitor look that
+ * would end the vehicle's part of the report (taken up to the look, which Python makes), or
+ * max_steps.  The battery (100 Hz) and the wind (100 Hz) are sampled by calling back into
+ * Python (hooks), in the same order as the Python loop.
+ *
+ * Built as an optional extension (pyproject.toml): without it every tick runs in Python.
+ */
+#define PY_SSIZE_T_CLEAN
+#include <Python.h>
+#include <math.h>
+#include <string.h>
+
+#include "_read_floats.h"
+#include "autopilot/_estimator_core.h"
+#include "autopilot/control/_cascade_core.h"
+#include "physics/_kernel_core.h"
+
+#define N_SENSORS 17
+#define N_EST 32
+#define N_LAND 6
+#define N_LAUNCH 10
+#define N_GUIDED 18
+#define N_MONITOR 15
+#define RAD_TO_DEG (180.0 / M_PI)
+
+/* Why the loop stopped (the first element of the result). */
+enum { STOP_STEPS = 0, STOP_TICK = 1, STOP_AUTOPILOT = 2, STOP_NOISE = 3, STOP_PHYSICS = 4, STOP_MONITOR = 5,
+       STOP_WIND = 6, STOP_ROCKET = 7 };
+
+typedef struct {
+    /* the simulation */
+    long long t_us, next_control_us, held_us, next_battery_us, monitor_due_us, ap_now_us, rocket_due_us;
+    double x[13], w[4], throttle[4], wind[3];
+    long noise_i;
+    /* the autopilot */
+    double est[14], omega[3], accel_ned[3], baro_innov;
+    double land_since;       /* -1: None */
+    double inside_since;     /* -1: None */
+    double path_s, path_speed;
+    double pid[N_PID], collective, desired_q[4];
+    int saturated;
+    /* the launch monitor */
+    double mon[6];           /* max pitch excursion, tilt, drift, altitude loss, gain; hold start (-1: None) */
+    /* the last tick's readings and target (for the Python objects) */
+    long long tick_t_us;
+    double truth_x[13], truth_w[4], imu[6], mag[3], baro[2], target[6];
+} Quiet;
+
+static double pymin(double a, double b) { return b < a ? b : a; }  /* Python's min(a, b) */
+static double pymax(double a, double b) { return b > a ? b : a; }  /* Python's max(a, b) */
+
+static double tilt_deg(const double *q)
+{
+    double c = 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]);
+    return acos(pymax(-1.0, pymin(1.0, c))) * RAD_TO_DEG;
+}
+
+/* sitl/autopilot/launch.py: within_recovery (rc: radius, altitude, speed, tilt). */
+static int within_recovery(const double *pos, const double *vel, const double *q, const double *point,
+                           double tilt0, const double *rc)
+{
+    double a = pos[0] - point[0], b = pos[1] - point[1];
+    double dh = sqrt(a * a + b * b);
+    double dv = fabs(pos[2] - point[2]);
+    double speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
+    return dh <= rc[0] && dv <= rc[1] && speed <= rc[2] && tilt_deg(q) <= rc[3] + pymax(tilt0, 0.0);
+}
+
+/* Python's -(-a // b), b > 0: a / b rounded up. */
+static long long ceil_div(long long a, long long b) { return a >= 0 ? (a + b - 1) / b : -((-a) / b); }
+
+static long long steps_to(long long end, long long t, long long dt)
+{
+    /* Python's max(1, -(-(end - t) // dt)) */
+    long long k = ceil_div(end - t, dt);
+    return k < 1 ? 1 : k;
+}
+
+static double next_normal(PyObject *buf, long *i)
+{
+    return PyFloat_AS_DOUBLE(PyList_GET_ITEM(buf, (*i)++));
+}
+
+/* The arguments that stay the same through a batch. */
+typedef struct {
+    long long period_us, dt_us, max_steps, stop_tick_us, battery_period_us;
+    double c[N_CONSTANTS], max_speed, sens[N_SENSORS], estc[N_EST], land[N_LAND], launch[N_LAUNCH],
+        guided[N_GUIDED], gains[N_GAINS], model[N_MODEL], spin_min, monc[N_MONITOR];
+    PyObject *noise, *wind_hook, *battery_hook, *rocket_hook, *sens_hist, *est_hist;
+} Fixed;
+
+/* One control tick into q (a copy); 0 when Python must make it (q is then not to be kept). */
+static int tick(Quiet *q, const Fixed *f, int *why)
+{
+    const double *s = f->sens, *ec = f->estc, *la = f->launch, *gd = f->guided;
+    long long t = q->t_us;
+    if (t >= f->stop_tick_us) {
+        *why = STOP_TICK;
+        return 0;
+    }
+    /* sensors: sitl/runtime/sensor_suite.py SensorSuite.sample */
+    double e9[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, q->wind[0], q->wind[1], q->wind[2]}, fw[9];
+    wrench(q->w[0], q->w[1], q->w[2], q->w[3], f->c, e9, fw);
+    if (f->c[35] != 0.0)
+        drag(q->x, fw, e9, f->c, fw);
+    double sf[3] = {fw[0] * f->c[0], fw[1] * f->c[0], fw[2] * f->c[0]};
+    const double *th = q->throttle;
+    int noisy = (s[0] > 0.0 || s[1] > 0.0) && (th[0] + th[1] + th[2] + th[3]) * 0.25 > s[2];
+    int need = (noisy ? 6 : 0) + (s[9] > 0.0 ? 3 : 0) + (s[10] != 0.0 && s[11] > 0.0 ? 1 : 0);
+    if (q->noise_i + need > PyList_GET_SIZE(f->noise)) {
+        *why = STOP_NOISE;
+        return 0;
+    }
+    const double *om = q->x + 10;
+    if (noisy) {
+        double n[6];
+        for (int i = 0; i < 6; i++) n[i] = next_normal(f->noise, &q->noise_i);
+        for (int i = 0; i < 3; i++) q->imu[i] = sf[i] + s[3 + i] + s[0] * n[i];
+        for (int i = 0; i < 3; i++) q->imu[3 + i] = om[i] + s[6 + i] + s[1] * n[3 + i];
+    } else {
+        for (int i = 0; i < 3; i++) q->imu[i] = sf[i] + s[3 + i];
+        for (int i = 0; i < 3; i++) q->imu[3 + i] = om[i] + s[6 + i];
+    }
+    {
+        double w = q->x[6], x = q->x[7], y = q->x[8], z = q->x[9], a = s[14], b = s[15], c = s[16];
+        q->mag[0] = (1 - 2 * (y * y + z * z)) * a + 2 * (x * y + w * z) * b + 2 * (x * z - w * y) * c;
+        q->mag[1] = 2 * (x * y - w * z) * a + (1 - 2 * (x * x + z * z)) * b + 2 * (y * z + w * x) * c;
+        q->mag[2] = 2 * (x * z + w * y) * a + 2 * (y * z - w * x) * b + (1 - 2 * (x * x + y * y)) * c;
+        if (s[9] > 0.0)
+            for (int i = 0; i < 3; i++) q->mag[i] = q->mag[i] + s[9] * next_normal(f->noise, &q->noise_i);
+    }
+    int baro_on = s[10] != 0.0;
+    if (baro_on) {
+        double alt = s[13] - q->x[2];
+        double normal = s[11] > 0.0 ? next_normal(f->noise, &q->noise_i) : 0.0;
+        q->baro[0] = alt + s[12] + s[11] * normal;
+        q->baro[1] = alt;
+    }
+    memcpy(q->truth_x, q->x, sizeof q->x);
+    memcpy(q->truth_w, q->w, sizeof q->w);
+
+    /* the autopilot: sitl/autopilot/autopilot.py Autopilot.update */
+    double dt = (double)(t - q->ap_now_us) * 1e-6;
+    double pos[3], vel[3], att[4], rates[3];
+    if (ec[0] != 0.0) {
+        /* estimator.py Estimator.update (no GPS solution in a batch) */
+        const double *a = ec + 15;
+        double imu9[9] = {q->imu[0], q->imu[1], q->imu[2], q->imu[3], q->imu[4], q->imu[5],
+                          q->mag[0], q->mag[1], q->mag[2]};
+        double k9[9] = {a[0], a[1], a[2] - ec[18], ec[18], ec[19], ec[20], ec[21], ec[22], ec[23]};
+        double out[20];
+        estimator_predict(q->est, imu9, k9, dt, out);
+        memcpy(q->est, out, 14 * sizeof(double));
+        memcpy(q->omega, out + 14, 3 * sizeof(double));
+        memcpy(q->accel_ned, out + 17, 3 * sizeof(double));
+        if (baro_on) {
+            double err = (ec[24] - q->baro[0]) - q->est[6];
+            q->baro_innov = err;
+            q->est[6] += ec[25] * err * dt;
+            q->est[9] += ec[26] * err * dt;
+            q->est[13] -= ec[27] * err * dt;
+        }
+        for (int i = 0; i < 3; i++) {
+            pos[i] = q->est[4 + i];
+            vel[i] = q->est[7 + i];
+            rates[i] = q->omega[i];
+        }
+        for (int i = 0; i < 4; i++) att[i] = q->est[i];
+    } else {
+        for (int i = 0; i < 3; i++) {
+            pos[i] = q->x[i];
+            vel[i] = q->x[3 + i];
+            rates[i] = q->x[10 + i];
+        }
+        for (int i = 0; i < 4; i++) att[i] = q->x[6 + i];
+    }
+    /* land_detector.py LandDetector.update, flying (resting is False in the air) */
+    {
+        const double *ld = f->land;
+        double alt = -pos[2];
+        double speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
+        int low_thrust = q->collective < ld[5] * ld[1];
+        if (alt < ld[2] && speed < ld[3] && low_thrust) {
+            if (q->land_since < 0.0)
+                q->land_since = (double)t;
+            if (((double)t - q->land_since) * 1e-6 >= ld[4]) {
+                *why = STOP_AUTOPILOT; /* a touchdown: the mode and the events are Python's */
+                return 0;
+            }
+        } else {
+            q->land_since = -1.0;
+        }
+    }
+    /* launch.py LaunchSequencer.update, recovering */
+    if (la[0] != 0.0) {
+        if (!within_recovery(pos, vel, att, la + 1, la[4], la + 5)) {
+            q->inside_since = -1.0;
+        } else {
+            if (q->inside_since < 0.0)
+                q->inside_since = (double)t;
+            if (((double)t - q->inside_since) * 1e-6 >= la[9]) {
+                *why = STOP_AUTOPILOT; /* recovered: the status text is Python's */
+                return 0;
+            }
+        }
+    }
+    /* modes/guided.py Guided.update: hold, or nav.py PathFollower.update */
+    double *tg = q->target;
+    if (gd[0] != 0.0) {
+        const double *start = gd + 5, *dir = gd + 8, *end = gd + 14;
+        double length = gd[11], v_max = gd[12], a_max = gd[13];
+        if (q->path_s >= length) {
+            for (int i = 0; i < 3; i++) {
+                tg[i] = end[i];
+                tg[3 + i] = 0.0;
+            }
+        } else {
+            double sm = q->path_s;
+            double c0 = start[0] + dir[0] * sm, c1 = start[1] + dir[1] * sm, c2 = start[2] + dir[2] * sm;
+            double d0 = c0 - pos[0], d1 = c1 - pos[1], d2 = c2 - pos[2];
+            double lag = sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+            double remaining = length - sm;
+            double target = pymin(v_max, sqrt(2.0 * a_max * remaining));
+            if (lag > gd[17])
+                target = 0.0;
+            double step = a_max * dt;
+            q->path_speed += pymax(-step, pymin(step, target - q->path_speed));
+            q->path_s = pymin(length, q->path_s + q->path_speed * dt);
+            if (length - q->path_s < 1e-3) {
+                q->path_s = length;
+                q->path_speed = 0.0;
+            }
+            double v = q->path_speed;
+            sm = q->path_s;
+            tg[0] = start[0] + dir[0] * sm;
+            tg[1] = start[1] + dir[1] * sm;
+            tg[2] = start[2] + dir[2] * sm;
+            tg[3] = dir[0] * v;
+            tg[4] = dir[1] * v;
+            tg[5] = dir[2] * v;
+        }
+    } else {
+        for (int i = 0; i < 3; i++) {
+            tg[i] = gd[1 + i];
+            tg[3 + i] = 0.0;
+        }
+    }
+    /* control/cascade.py ControlCascade.update (engine.py's layouts) */
+    double t16[N_TARGET] = {0.0, 0.0, tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], 0.0, 0.0, 1.0, gd[4], 0.0,
+                            NAN, NAN, NAN};
+    double x13[N_STATE] = {pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], att[0], att[1], att[2], att[3],
+                           rates[0], rates[1], rates[2]};
+    double thr[4];
+    q->saturated = cascade_step(t16, x13, f->gains, q->pid, f->model, dt, q->saturated, f->spin_min, thr,
+                                &q->collective, q->desired_q);
+    memcpy(q->throttle, thr, sizeof thr);
+    q->ap_now_us = t;
+    q->tick_t_us = t;
+    return 1;
+}
+
+/* A history entry for Python: (t, (a, b, c), (d, e, f)) or (t, a, b, c, d). */
+static int append_sensor_history(PyObject *list, long long t, const double *p, const double *v)
+{
+    PyObject *e = Py_BuildValue("(L(ddd)(ddd))", t, p[0], p[1], p[2], v[0], v[1], v[2]);
+    if (e == NULL)
+        return -1;
+    int r = PyList_Append(list, e);
+    Py_DECREF(e);
+    return r;
+}
+
+static int append_est_history(PyObject *list, long long t, const double *x, const double *sh)
+{
+    PyObject *e = Py_BuildValue("(Ldddd)", t, x[4] - sh[0], x[5] - sh[1], x[7] - sh[2], x[8] - sh[3]);
+    if (e == NULL)
+        return -1;
+    int r = PyList_Append(list, e);
+    Py_DECREF(e);
+    return r;
+}
+
+/* The launch monitor's look after a physics segment (launch_report.py LaunchMonitor._track_vehicle);
+   0 when the look would end the vehicle's part (Python makes it). */
+static int monitor_look(Quiet *q, const Fixed *f)
+{
+    const double *mc = f->monc;
+    double elapsed = (double)(q->t_us - (long long)mc[1]) * 1e-6;
+    if (mc[0] == 1.0) {
+        const double *x = q->x, *qq = q->x + 6;
+        double sp = 2.0 * (qq[0] * qq[2] - qq[3] * qq[1]);
+        double pitch = fabs(sp) >= 1.0 ? copysign(M_PI / 2.0, sp) : asin(sp);
+        double m[6];
+        memcpy(m, q->mon, sizeof m);
+        m[0] = pymax(m[0], fabs(pitch - mc[2]) * RAD_TO_DEG);
+        m[1] = pymax(m[1], tilt_deg(qq));
+        double dn = x[0] - mc[3], de = x[1] - mc[4];
+        m[2] = pymax(m[2], sqrt(dn * dn + de * de));
+        double alt_err = -x[2] - mc[6];
+        m[3] = pymax(m[3], -alt_err);
+        m[4] = pymax(m[4], alt_err);
+        double pos0[3] = {mc[3], mc[4], mc[13]};
+        if (!within_recovery(x, x + 3, qq, pos0, mc[5], mc + 7)) {
+            m[5] = -1.0;
+        } else if (m[5] < 0.0) {
+            m[5] = (double)q->t_us;
+        } else if (((double)q->t_us - m[5]) * 1e-6 >= mc[11]) {
+            return 0;
+        }
+        if (elapsed > mc[12])
+            return 0;
+        memcpy(q->mon, m, sizeof m);
+        return 1;
+    }
+    return elapsed > mc[12] ? 0 : 1;
+}
+
+static PyObject *result(const Quiet *q, int why, long long steps, long long ticks)
+{
+    PyObject *out = PyTuple_New(16);
+    if (out == NULL)
+        return NULL;
+#define FLOATS(dst, src, n)                                                  \
+    do {                                                                     \
+        PyObject *tp = PyTuple_New(n);                                       \
+        if (tp == NULL) {                                                    \
+            Py_DECREF(out);                                                  \
+            return NULL;                                                     \
+        }                                                                    \
+        for (int i_ = 0; i_ < (n); i_++)                                     \
+            PyTuple_SET_ITEM(tp, i_, PyFloat_FromDouble((src)[i_]));         \
+        PyTuple_SET_ITEM(out, dst, tp);                                      \
+    } while (0)
+    PyTuple_SET_ITEM(out, 0, Py_BuildValue("(iLL)", why, steps, ticks));
+    PyTuple_SET_ITEM(out, 1, Py_BuildValue("(LLLLLLLLl)", q->t_us, q->next_control_us, q->held_us,
+                                           q->next_battery_us, q->monitor_due_us, q->ap_now_us, q->rocket_due_us,
+                                           q->tick_t_us, q->noise_i));
+    double x17[17];
+    memcpy(x17, q->x, sizeof q->x);
+    memcpy(x17 + 13, q->w, sizeof q->w);
+    FLOATS(2, x17, 17);
+    FLOATS(3, q->throttle, 4);
+    FLOATS(4, q->wind, 3);
+    FLOATS(5, q->est, 14);
+    double extra[7] = {q->omega[0], q->omega[1], q->omega[2], q->accel_ned[0], q->accel_ned[1], q->accel_ned[2],
+                       q->baro_innov};
+    FLOATS(6, extra, 7);
+    double tx[17];
+    memcpy(tx, q->truth_x, sizeof q->truth_x);
+    memcpy(tx + 13, q->truth_w, sizeof q->truth_w);
+    FLOATS(7, tx, 17);
+    FLOATS(8, q->imu, 6);
+    FLOATS(9, q->mag, 3);
+    FLOATS(10, q->baro, 2);
+    FLOATS(11, q->target, 6);
+    double ap[4] = {q->land_since, q->inside_since, q->path_s, q->path_speed};
+    FLOATS(12, ap, 4);
+    FLOATS(13, q->pid, N_PID);
+    double cas[6] = {(double)q->saturated, q->collective, q->desired_q[0], q->desired_q[1], q->desired_q[2],
+                     q->desired_q[3]};
+    FLOATS(14, cas, 6);
+    FLOATS(15, q->mon, 6);
+#undef FLOATS
+    for (int i = 0; i < 16; i++)
+        if (PyTuple_GET_ITEM(out, i) == NULL) {
+            Py_DECREF(out);
+            return NULL;
+        }
+    return out;
+}
+
+/* quiet_ticks(times, state17, throttle4, wind3, constants44, max_speed, sensors17, noise list, est32,
+ *             carried, land6, launch13, guided20, gains42, pid24, model28, cascade3, monitor15, monitor6,
+ *             hooks, histories) -> 16-tuple; see quiet.py for every layout. */
+static PyObject *quiet_ticks(PyObject *self, PyObject *args)
+{
+    PyObject *times, *state, *thro, *windo, *co, *senso, *noise, *esto, *carried, *lando, *launcho, *guidedo,
+        *gainso, *pido, *modelo, *cascadeo, *monco, *mono, *hooks, *hist;
+    double max_speed;
+    if (!PyArg_ParseTuple(args, "O!" "OOOO" "d" "O" "O!" "OOOOOOOOOOO" "O!O!", &PyTuple_Type, &times, &state, &thro, &windo, &co,
+                          &max_speed, &senso, &PyList_Type, &noise, &esto, &carried, &lando, &launcho, &guidedo,
+                          &gainso, &pido, &modelo, &cascadeo, &monco, &mono, &PyTuple_Type, &hooks, &PyTuple_Type,
+                          &hist))
+        return NULL;
+    Quiet q;
+    Fixed f;
+    memset(&q, 0, sizeof q);
+    long noise_i;
+    if (!PyArg_ParseTuple(times, "LLLLLLLLLLLl", &q.t_us, &q.next_control_us, &f.period_us, &f.dt_us, &f.max_steps,
+                          &f.stop_tick_us, &q.held_us, &q.next_battery_us, &q.monitor_due_us, &q.ap_now_us,
+                          &q.rocket_due_us, &noise_i))
+        return NULL;
+    q.noise_i = noise_i;
+    double x17[17], carry[11], cas[3];
+    if (read_floats(state, x17, 17, "state") || read_floats(thro, q.throttle, 4, "throttle")
+        || read_floats(windo, q.wind, 3, "wind") || read_floats(co, f.c, N_CONSTANTS, "constants")
+        || read_floats(senso, f.sens, N_SENSORS, "sensors") || read_floats(esto, f.estc, N_EST, "estimator")
+        || read_floats(carried, carry, 11, "carried") || read_floats(lando, f.land, N_LAND, "land")
+        || read_floats(launcho, f.launch, N_LAUNCH, "launch") || read_floats(guidedo, f.guided, N_GUIDED, "guided")
+        || read_floats(gainso, f.gains, N_GAINS, "gains") || read_floats(pido, q.pid, N_PID, "pid")
+        || read_floats(modelo, f.model, N_MODEL, "model") || read_floats(cascadeo, cas, 3, "cascade")
+        || read_floats(monco, f.monc, N_MONITOR, "monitor") || read_floats(mono, q.mon, 6, "monitor state"))
+        return NULL;
+    if (PyTuple_GET_SIZE(hooks) != 3 || PyTuple_GET_SIZE(hist) != 2) {
+        PyErr_SetString(PyExc_ValueError, "hooks: three (wind, battery, rocket); histories: two");
+        return NULL;
+    }
+    f.max_speed = max_speed;
+    f.noise = noise;
+    f.wind_hook = PyTuple_GET_ITEM(hooks, 0);
+    f.battery_hook = PyTuple_GET_ITEM(hooks, 1);
+    f.rocket_hook = PyTuple_GET_ITEM(hooks, 2);
+    f.sens_hist = PyTuple_GET_ITEM(hist, 0);
+    f.est_hist = PyTuple_GET_ITEM(hist, 1);
+    if (!PyList_Check(f.sens_hist) || !PyList_Check(f.est_hist)) {
+        PyErr_SetString(PyExc_TypeError, "histories: two lists");
+        return NULL;
+    }
+    memcpy(q.x, x17, 13 * sizeof(double));
+    memcpy(q.w, x17 + 13, 4 * sizeof(double));
+    memcpy(q.est, f.estc + 1, 14 * sizeof(double));
+    memcpy(q.omega, carry, 3 * sizeof(double));
+    memcpy(q.accel_ned, carry + 3, 3 * sizeof(double));
+    q.baro_innov = carry[6];
+    q.land_since = carry[7];
+    q.inside_since = carry[8];
+    q.path_s = carry[9];
+    q.path_speed = carry[10];
+    q.saturated = cas[0] != 0.0;
+    q.collective = cas[1];
+    f.spin_min = cas[2];
+    q.tick_t_us = -1;
+    const double *shift = f.estc + 28;
+    int monitor_on = f.monc[0] != 0.0;
+    long long steps = 0, ticks = 0;
+    int why = STOP_STEPS;
+    while (steps < f.max_steps) {
+        if (q.t_us >= q.next_control_us) {
+            Quiet n = q;
+            if (!tick(&n, &f, &why))
+                break;
+            if (append_sensor_history(f.sens_hist, n.t_us, n.truth_x, n.truth_x + 3)
+                || (f.estc[0] != 0.0 && append_est_history(f.est_hist, n.t_us, n.est, shift)))
+                return NULL;
+            n.next_control_us += f.period_us;
+            q = n;
+            ticks++;
+            if (q.t_us >= q.next_battery_us) {
+                PyObject *r = PyObject_CallFunction(f.battery_hook, "L(dddd)", q.t_us, q.w[0], q.w[1], q.w[2],
+                                                    q.w[3]);
+                if (r == NULL)
+                    return NULL;
+                q.next_battery_us = PyLong_AsLongLong(r);
+                Py_DECREF(r);
+                if (PyErr_Occurred())
+                    return NULL;
+            }
+        }
+        if (q.held_us >= 0 && q.t_us >= q.held_us) {
+            /* simulation.py _sample_wind */
+            double a = q.x[3] - q.wind[0], b = q.x[4] - q.wind[1], c = q.x[5] - q.wind[2];
+            double air = sqrt(a * a + b * b + c * c);
+            PyObject *r = PyObject_CallFunction(f.wind_hook, "Ldd", q.t_us, -q.x[2], air);
+            if (r == NULL)
+                return NULL;
+            long long held;
+            if (!PyArg_ParseTuple(r, "dddL", &q.wind[0], &q.wind[1], &q.wind[2], &held)) {
+                Py_DECREF(r);
+                return NULL;
+            }
+            Py_DECREF(r);
+            q.held_us = held;
+            if (held < 0 || held <= q.t_us) {
+                why = STOP_WIND; /* a gust: the air changes at every step, which Python steps one by one */
+                break;
+            }
+        }
+        /* simulation.py _plain_steps_due and _plain_steps (model.py steps_in_flight) */
+        long long k = f.max_steps - steps;
+        long long kc = steps_to(q.next_control_us, q.t_us, f.dt_us);
+        if (kc < k)
+            k = kc;
+        if (q.held_us >= 0) {
+            long long kw = steps_to(q.held_us, q.t_us, f.dt_us);
+            if (kw < k)
+                k = kw;
+        }
+        if (q.rocket_due_us >= 0) {
+            long long kr = steps_to(q.rocket_due_us, q.t_us, f.dt_us);
+            if (kr < k)
+                k = kr;
+        }
+        if (monitor_on) {
+            long long km = steps_to(q.monitor_due_us, q.t_us, f.dt_us);
+            if (km < k)
+                k = km;
+        }
+        double x[13], w[4], cmd[4], e9[9] = {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, q.wind[0], q.wind[1], q.wind[2]};
+        memcpy(x, q.x, sizeof x);
+        memcpy(w, q.w, sizeof w);
+        for (int i = 0; i < 4; i++) {
+            double a = q.throttle[i];
+            cmd[i] = !(a > 0.0) ? 0.0 : (a > 1.0 ? f.max_speed : a * f.max_speed);
+        }
+        double dt = (double)f.dt_us * 1e-6;
+        int ok = 1;
+        for (long long i = 0; i < k; i++) {
+            step_once(x, w, cmd, e9, dt, f.c);
+            double sum = 0.0;
+            for (int j = 0; j < 13; j++) sum += x[j];
+            for (int j = 0; j < 4; j++) sum += w[j];
+            if (x[2] >= 0.0 || !isfinite(sum)) {
+                ok = 0;
+                break;
+            }
+        }
+        if (!ok) {
+            why = STOP_PHYSICS; /* the ground or a non-finite state: Python redoes these steps */
+            break;
+        }
+        memcpy(q.x, x, sizeof x);
+        memcpy(q.w, w, sizeof w);
+        q.t_us += k * f.dt_us;
+        steps += k;
+        if (q.rocket_due_us >= 0 && q.t_us >= q.rocket_due_us) {
+            /* simulation.py _fly_rocket_to: the rocket flies on its own (it does not see the vehicle) */
+            PyObject *r = PyObject_CallFunction(f.rocket_hook, "L", q.t_us);
+            if (r == NULL)
+                return NULL;
+            q.rocket_due_us = PyLong_AsLongLong(r);
+            Py_DECREF(r);
+            if (PyErr_Occurred())
+                return NULL;
+            if (q.rocket_due_us < 0) {
+                why = STOP_ROCKET; /* its impact: the launch monitor's look at it is Python's */
+                break;
+            }
+        }
+        if (monitor_on && q.t_us >= q.monitor_due_us) {
+            /* simulation.py _next_monitor_us, then the look */
+            Quiet n = q;
+            if (!monitor_look(&n, &f)) {
+                why = STOP_MONITOR; /* the look that ends the vehicle's part: Python makes it */
+                break;
+            }
+            long long due = n.next_control_us;
+            while (due <= n.t_us)
+                due += f.monc[14] > 0 ? (long long)f.monc[14] : f.period_us;
+            n.monitor_due_us = due;
+            q = n;
+        }
+    }
+    return result(&q, why, steps, ticks);
+}
+
+static PyMethodDef methods[] = {
+    {"quiet_ticks", quiet_ticks, METH_VARARGS, "Quiet flight's ticks and steps at once (see sitl.runtime.quiet)."},
+    {NULL, NULL, 0, NULL},
+};
+
+static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_quiet",
+                                    "Quiet flight in one call (sitl.runtime.quiet; the Python loop is the reference).",
+                                    -1, methods};
+
+PyMODINIT_FUNC PyInit__quiet(void)
+{
+    return PyModule_Create(&module);
+}

@@ -1,0 +1,292 @@
+"""Quiet flight in one C call: the ticks and steps of a vehicle holding a point or flying a line.
+
+Most of a flight is the same 400 Hz tick over and over: a vehicle hovering at
+real time while it waits for its launch, a study's settle before each launch,
+the hold after a recovery.  For such a vehicle, :func:`fly` hands the whole of
+:meth:`Simulation.step`'s loop to ``_quiet.c``: the sensors (IMU, compass,
+barometer), the estimator's prediction and baro correction, the land detector,
+the launch recovery check, GUIDED's hold or line, the control cascade, the
+physics steps between the ticks and the launch monitor's looks.  The battery and
+the wind are sampled at their 100 Hz by calling back into Python, in the loop's
+order.  The C loop stops wherever Python must look (a GPS solution, the 10 Hz
+checks, a touchdown, a recovery, the end of the drawn normals, the ground), and
+everything is written back as it was at that moment, so the Python loop carries
+on exactly where the C loop stopped.
+
+The Python path is the reference: the same floats, bit for bit
+(``tests/unit/test_quiet.py`` flies both), so this changes how fast, never what.
+``SITL_QUIET=off`` in the environment, or ``Simulation.batch_ticks = False``,
+runs every tick in Python.
+
+A vehicle is quiet (:func:`why_not` is None) when it is armed and flying in
+GUIDED without a velocity setpoint or a heading goal, with no launch pending or
+in its open-loop window, and the world has no fault, push or gust under way.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from typing import Any
+
+from sitl.autopilot import estimator as estimator_mod
+from sitl.autopilot import land_detector, launch
+from sitl.autopilot.control.position import POS, NavTarget
+from sitl.autopilot.launch import LaunchPhase
+from sitl.autopilot.modes import ModeId
+from sitl.autopilot.nav import LEASH_M
+from sitl.physics.model import VehicleState
+from sitl.physics.sensors import MAG_NED_GAUSS, BaroReading, ImuReading, Readings
+from sitl.runtime import launch_report, sensor_suite
+
+quiet_ticks: Any = None
+#: "c" when quiet ticks run in C, "off" when every tick runs in Python.
+ENGINE = "off"
+if os.environ.get("SITL_QUIET", "") != "off":
+    try:
+        from sitl.runtime._quiet import quiet_ticks  # noqa: F811 - the compiled loop
+        ENGINE = "c"
+    except ImportError:  # not built (no compiler at install time): every tick runs in Python
+        pass
+
+#: None in the C layouts' times and time stamps.
+NONE = -1
+#: Why the C loop stopped (the first number it returns).
+STOP_STEPS, STOP_TICK, STOP_AUTOPILOT, STOP_NOISE, STOP_PHYSICS, STOP_MONITOR, STOP_WIND, STOP_ROCKET = range(8)
+#: Stops at a tick Python must make: do not ask the C loop again at that tick.
+_AT_TICK = (STOP_TICK, STOP_AUTOPILOT, STOP_NOISE)
+_FAR = 1 << 62
+
+
+def why_not(sim: Any) -> str | None:
+    """None when the tick due now may start a quiet batch; otherwise the reason it may not."""
+    ap = sim.autopilot
+    if quiet_ticks is None or not sim.batch_ticks:
+        return "off"
+    if ap is None or ap.cascade._c_step is None:
+        return "no autopilot or no compiled cascade"
+    t = sim.t_us
+    if t == sim._quiet_declined_us:
+        return "the C loop left this tick to Python"
+    if not ap.armed or ap.land_detector.landed or sim.state.landed:
+        return "not flying"
+    if ap.mode_id is not ModeId.GUIDED:
+        return f"mode {ap.mode_id.name}"
+    guided = ap.mode
+    if guided.velocity is not None:  # type: ignore[attr-defined]
+        return "a velocity setpoint"
+    phase = ap.launch.phase
+    if phase is LaunchPhase.OPEN_LOOP:
+        return "a launch's open-loop window"
+    if phase is LaunchPhase.RECOVERING:
+        if ap.launch.point is None or not guided.holding(ap.launch.point):  # type: ignore[attr-defined]
+            return "GUIDED has yet to turn to the recovery point"
+    if ap.yaw.active or ap.pending_launch is not None or t <= ap.now_us:
+        return "a heading goal, a pending launch or no time since the last tick"
+    if not sim.launcher.quiet(ap.outputs.servo_us, ap.outputs.relays):
+        return "the launcher's output changed"
+    world = sim.world
+    if world.faulty or world.pushing or (not world.calm and world.wind_held_until_us() is None):
+        return "a fault, a push or a gust"
+    if ((sim._hold_throttle is not None and t < sim._hold_end_us) or (sim._recoil is not None and t < sim._recoil_end_us)
+            or sim._tube_exit_us is not None or sim._push is not None):
+        return "a launch under way"
+    rocket = sim.rocket
+    monitor = sim.launch_monitor
+    if monitor is not None and not monitor.report.complete and rocket is not None and not rocket.in_flight:
+        return "the rocket's impact, for the launch report"
+    estimating = ap.params.get_int("AHRS_EKF_TYPE") != estimator_mod.TRUTH
+    if estimating and sim.sensors._baro_on and ap.estimator._baro_ref is None:
+        return "the estimator's first barometer sample"
+    if t >= _stop_tick_us(sim, estimating):
+        return "a GPS solution or a 10 Hz check is due"
+    return None
+
+
+def _stop_tick_us(sim: Any, estimating: bool) -> int:
+    """The first tick Python must make: a GPS solution, the estimate's, battery's and fence's checks."""
+    ap = sim.autopilot
+    assert ap is not None
+    stop = min(sim.sensors._next_gps_us, ap._next_battery_check_us, ap._next_fence_check_us)
+    return min(stop, ap._next_ekf_check_us) if estimating else stop
+
+
+def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
+    """From the tick due now, run up to ``max_steps`` physics steps of quiet flight in C.
+
+    Returns (whether anything was done, how many steps ran); (False, 0) when the
+    vehicle is not quiet (:func:`why_not`) and Python should make the tick.
+    """
+    if why_not(sim) is not None:
+        return False, 0
+    ap = sim.autopilot
+    assert ap is not None
+    sensors, est, model = sim.sensors, ap.estimator, sim.model
+    estimating = ap.params.get_int("AHRS_EKF_TYPE") != estimator_mod.TRUTH
+    world = sim.world
+    held = NONE if world.calm else world.wind_held_until_us()
+    monitor = sim.launch_monitor
+    rocket = sim.rocket
+    rocket_due = (sim._rocket_t_us + launch_report.ROCKET_PERIOD_US if rocket is not None and rocket.in_flight and sim.fly_rocket_in_step
+                  else NONE)
+    times = (sim.t_us, sim._next_control_us, sim.control_period_us, sim.dt_us, max_steps,
+             _stop_tick_us(sim, estimating), held, sim._next_battery_us, sim._monitor_due_us, ap.now_us,
+             rocket_due, sensors._buf_i)
+    s = sim.state
+    state = (*s.pos_ned_m, *s.vel_ned_mps, *s.q_wxyz, *s.omega_frd_radps, *s.rotor_radps)
+    sens = (sensors._acc_sigma, sensors._gyro_sigma, sensors._thr_min, *sensors._acc_bias, *sensors._gyro_bias,
+            sensors._mag_sigma, 1.0 if sensors._baro_on else 0.0, sensors._baro_sigma, sensors._baro_glitch,
+            sensors.local.home.alt_m, *MAG_NED_GAUSS)
+    ga, sh = est._gps_accel, est._shift
+    estc = (1.0 if estimating else 0.0, *est.x, ga[0], ga[1], ga[2], est.g, estimator_mod.KP_TILT,
+            estimator_mod.KP_YAW, estimator_mod.KI_BIAS, estimator_mod.TILT_TRUST_FRACTION,
+            estimator_mod.MAG_HEADING_RAD, math.nan if est._baro_ref is None else est._baro_ref,
+            estimator_mod.BARO_K1, estimator_mod.BARO_K2, estimator_mod.BARO_K3, sh[0], sh[1], sh[2], sh[3])
+    ld = ap.land_detector
+    guided = ap.mode
+    path = guided.path  # type: ignore[attr-defined]
+    carried = (*est.omega, *est.accel_ned, est._baro_innov, _stamp(ld._since_us), _stamp(ap.launch._inside_since_us),
+               path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0)
+    land = (0.0, ap.model.weight_n, land_detector.LAND_DETECT_ALT_M, land_detector.LAND_DETECT_SPEED_MPS,
+            land_detector.LAND_DETECT_S, land_detector.LOW_THRUST_FRACTION)
+    seq = ap.launch
+    recovering = seq.phase is LaunchPhase.RECOVERING
+    point = seq.point if recovering and seq.point is not None else (0.0, 0.0, 0.0)
+    launch_c = (1.0 if recovering else 0.0, *point, seq.tilt0_deg, launch.RECOVERY_RADIUS_M, launch.RECOVERY_ALT_M,
+                launch.RECOVERY_SPEED_MPS, launch.RECOVERY_TILT_DEG, launch.RECOVERY_HOLD_S)
+    hold = guided.hold  # type: ignore[attr-defined]
+    if path is not None:
+        guided_c = (1.0, *hold, ap.yaw_target, *path.start, *path.dir, path.length_m, path.v_max, path.a_max,
+                    *path.end, LEASH_M)
+    else:
+        guided_c = (0.0, *hold, ap.yaw_target, *(0.0,) * 12, LEASH_M)
+    cas = ap.cascade
+    cascade_c = (1.0 if cas.saturated else 0.0, cas.last_collective_n, cas._spin_min)
+    if monitor is not None and not monitor.report.complete:
+        r = monitor.report
+        p0 = monitor._pos0
+        monc = (2.0 if monitor.vehicle_done else 1.0, float(monitor.t0_us), monitor._pitch0, p0[0], p0[1],
+                monitor._tilt0, r.launch_altitude_m, launch.RECOVERY_RADIUS_M, launch.RECOVERY_ALT_M,
+                launch.RECOVERY_SPEED_MPS, launch.RECOVERY_TILT_DEG, launch_report.RECOVERY_HOLD_S,
+                launch_report.OBSERVATION_LIMIT_S, p0[2], float(launch_report.MONITOR_PERIOD_US))
+        mon = (r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m, r.max_altitude_loss_m, r.max_altitude_gain_m,
+               _stamp(monitor._hold_start_us))
+    else:
+        monc = (0.0,) * 15
+        mon = (0.0,) * 6
+    batteries: list[tuple[int, Any]] = []
+
+    def battery_hook(t_us: int, rotor: tuple[float, ...]) -> int:
+        batteries.append((t_us, sim.battery))  # what the tick at t_us was given
+        return sim._battery_tick(t_us, rotor)
+
+    def wind_hook(t_us: int, alt_m: float, air_mps: float) -> tuple[float, float, float, int]:
+        w = world.update(t_us, alt_m, air_mps)
+        h = world.wind_held_until_us()
+        return w[0], w[1], w[2], NONE if h is None else h
+
+    def rocket_hook(t_us: int) -> int:
+        rocket = sim._fly_rocket_to(t_us)
+        return t_us + launch_report.ROCKET_PERIOD_US if rocket.in_flight else NONE
+
+    sens_hist: list = []
+    est_hist: list = []
+    out = quiet_ticks(times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps,
+                      sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
+                      cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, battery_hook, rocket_hook),
+                      (sens_hist, est_hist))
+    why, steps, ticks = out[0]
+    if ticks == 0 and steps == 0:
+        if why in _AT_TICK:
+            sim._quiet_declined_us = sim.t_us
+        return False, 0
+    _write_back(sim, out, estimating, batteries, sens_hist, est_hist)
+    if why in _AT_TICK:
+        sim._quiet_declined_us = sim.t_us
+    monitor = sim.launch_monitor
+    if why == STOP_MONITOR or (why == STOP_ROCKET and monitor is not None and not monitor.report.complete):
+        sim._look_at_launch()  # the look the C loop left to Python (the rocket's impact is one)
+    return True, steps
+
+
+def _stamp(t_us: int | None) -> float:
+    return float(NONE) if t_us is None else float(t_us)
+
+
+def _unstamp(v: float) -> int | None:
+    return None if v < 0.0 else int(v)
+
+
+
+
+
+def _write_back(sim: Any, out: tuple, estimating: bool, batteries: list, sens_hist: list,
+                est_hist: list) -> None:
+    """Put the C loop's state where the Python loop keeps it (as if Python had run those ticks)."""
+    ap = sim.autopilot
+    assert ap is not None
+    (_, _, ticks), tm = out[0], out[1]
+    t_us, next_control, _held, _next_battery, monitor_due, ap_now, _rocket_due, tick_t, noise_i = tm
+    x = out[2]
+    sim.t_us = t_us
+    sim._next_control_us = next_control
+    sim._monitor_due_us = monitor_due
+    sim.state = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
+                             (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
+    sim.throttle = out[3]
+    if ticks == 0:
+        return
+    sensors = sim.sensors
+    sensors._buf_i = noise_i
+    hist = sensors._history
+    hist.extend(sens_hist)
+    while hist[0][0] < tick_t - sensor_suite.HISTORY_US:
+        hist.popleft()
+    imu = out[8]
+    baro = BaroReading(out[10][0], out[10][1]) if sensors._baro_on else None
+    if baro is not None:
+        sensors.last_baro = baro
+    readings = sensors.last = Readings(tick_t, ImuReading((imu[0], imu[1], imu[2]), (imu[3], imu[4], imu[5])), baro,
+                                       None, out[9])
+    ap.now_us = ap_now
+    ap.readings = readings
+    tx = out[7]
+    if estimating:
+        est = ap.estimator
+        e, extra = out[5], out[6]
+        est.x[:] = e
+        est.omega = (extra[0], extra[1], extra[2])
+        est.accel_ned = (extra[3], extra[4], extra[5])
+        est._baro_innov = extra[6]
+        est.t_us = tick_t
+        eh = est._history
+        eh.extend(est_hist)
+        while eh[0][0] < tick_t - estimator_mod.HISTORY_S * 1e6:
+            eh.popleft()
+        ap.state = VehicleState((e[4], e[5], e[6]), (e[7], e[8], e[9]), (e[0], e[1], e[2], e[3]), est.omega,
+                                (tx[13], tx[14], tx[15], tx[16]), False)
+    else:
+        ap.state = VehicleState((tx[0], tx[1], tx[2]), (tx[3], tx[4], tx[5]), (tx[6], tx[7], tx[8], tx[9]),
+                                (tx[10], tx[11], tx[12]), (tx[13], tx[14], tx[15], tx[16]), False)
+    ap.battery = batteries[-1][1] if batteries and batteries[-1][0] == tick_t else sim.battery
+    carried = out[12]
+    ap.land_detector._since_us = _unstamp(carried[0])
+    ap.launch._inside_since_us = _unstamp(carried[1])
+    path = ap.mode.path  # type: ignore[attr-defined]
+    if path is not None:
+        path.s_m, path.speed_mps = carried[2], carried[3]
+    tg = out[11]
+    ap.last_target = NavTarget(POS, POS, (tg[0], tg[1], tg[2]), (tg[3], tg[4], tg[5]), yaw_rad=ap.yaw_target)
+    ap.recovery_point = ap.launch.point if ap.launch.phase is LaunchPhase.RECOVERING else None
+    ap._idle_since_us = None
+    cas, c = ap.cascade, out[14]
+    cas._pid_state = list(out[13])
+    cas.saturated = c[0] != 0.0
+    cas.last_collective_n = c[1]
+    cas.desired_q_wxyz = (c[2], c[3], c[4], c[5])
+    monitor = sim.launch_monitor
+    if monitor is not None and not monitor.report.complete and not monitor.vehicle_done:
+        r, m = monitor.report, out[15]
+        r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m = m[0], m[1], m[2]
+        r.max_altitude_loss_m, r.max_altitude_gain_m = m[3], m[4]
+        monitor._hold_start_us = _unstamp(m[5])

@@ -1,0 +1,130 @@
+"""Quiet flight in C (sitl/runtime/_quiet.c) against the Python loop: the same floats, bit for bit.
+
+Two simulations with the same seed fly the same script, one with every tick in
+Python (``batch_ticks = False``, the reference) and one batching its quiet
+ticks in C; after every chunk of steps everything a ground station, the
+estimator, the controllers and the launch report hold must be equal, not close.
+"""
+
+from __future__ import annotations
+
+import collections
+
+import pytest
+
+from sitl.autopilot.modes import ModeId
+from sitl.config import load_vehicle
+from sitl.runtime import quiet
+from sitl.runtime.simulation import Simulation
+
+pytestmark = pytest.mark.skipif(quiet.ENGINE != "c", reason="the C loop is not built")
+
+NOISY_WINDY = {"SIM_WIND_SPD": 6.0, "SIM_WIND_DIR": 250.0, "SIM_WIND_TURB": 1.0, "SIM_GYR1_RND": 0.5,
+               "SIM_ACC1_RND": 0.2, "SIM_BARO_RND": 0.1, "SIM_MAG_RND": 5.0, "SIM_GPS1_NOISE": 0.3}
+
+
+def _pair(vehicle: str = "default", params: dict | None = None, seed: int = 11):
+    cfg = load_vehicle(vehicle)
+    sims = []
+    for batch in (False, True):
+        sim = Simulation(cfg.vehicle, scenario="hover50", param_overrides=cfg.param_overrides, seed=seed)
+        sim.batch_ticks = batch
+        for k, v in (params or {}).items():
+            sim.params.set(k, v)
+        sims.append(sim)
+    return sims
+
+
+def _snapshot(sim: Simulation) -> tuple:
+    ap = sim.autopilot
+    assert ap is not None
+    m = sim.launch_monitor
+    return (sim.t_us, sim.state, sim.throttle, sim.battery, sim.world.wind_ned_mps, sim._next_control_us,
+            sim._monitor_due_us, sim.sensors.last, sim.sensors.last_baro, tuple(sim.sensors._history),
+            sim.sensors._buf_i, ap.now_us, ap.state, ap.battery, ap.last_target, ap.recovery_point, ap.mode_id,
+            tuple(ap.estimator.x), ap.estimator.omega, ap.estimator.accel_ned, tuple(ap.estimator._history),
+            ap.estimator._baro_innov, ap.land_detector.landed, ap.land_detector._since_us,
+            ap.launch.phase, ap.launch._inside_since_us, ap.launch.recovery_time_s, tuple(ap.cascade._pid_state),
+            ap.cascade.saturated, ap.cascade.last_collective_n, ap.cascade.desired_q_wxyz,
+            None if m is None else m.report.as_dict(), None if m is None else m._hold_start_us,
+            [str(e) for e in sim.events._items])
+
+
+def _fly_both(sims, seconds: float, chunk: int = 37, at: dict | None = None) -> collections.Counter:
+    """Step both in chunks (an odd size, so batches end mid-tick); ``at``: {step index: action(sim)}.
+    Returns how many steps ran in C."""
+    ref, fast = sims
+    used = collections.Counter()
+    fly = quiet.fly
+
+    def counting(sim, n):
+        progressed, ran = fly(sim, n)
+        used["steps in C"] += ran
+        return progressed, ran
+
+    steps = int(seconds * 1e6 / ref.dt_us)
+    done = 0
+    quiet.fly = counting
+    try:
+        while done < steps:
+            for when, action in (at or {}).items():
+                if done <= when < done + chunk:
+                    for s in sims:
+                        action(s)
+            ref.step(chunk)
+            fast.step(chunk)
+            done += chunk
+            assert _snapshot(ref) == _snapshot(fast), f"the loops differ after {done} steps"
+    finally:
+        quiet.fly = fly
+    used["steps"] = done
+    return used
+
+
+def _launch(v: float, **kw):
+    def act(sim: Simulation) -> None:
+        assert sim.launch(v, **kw).accepted
+    return act
+
+
+def test_a_noisy_windy_hover_launch_and_recovery_are_the_same_floats():
+    sims = _pair(params=NOISY_WINDY)
+    used = _fly_both(sims, 6.0, at={1500: _launch(60.0, model="momentum", recoil_fraction=0.05)})
+    ref = sims[0]
+    assert ref.launch_monitor is not None and ref.launch_monitor.report.recovery_time_s is not None
+    # Most of the flight is quiet: the C loop flew most steps (the rest: GPS ticks, 10 Hz checks, the launch).
+    assert used["steps in C"] > 0.7 * used["steps"]
+
+
+def test_the_thesis_model_on_the_truth_is_the_same_floats():
+    # The thesis vehicle flies on the truth (AHRS_EKF_TYPE 10); its launch holds the motors open-loop.
+    sims = _pair("thesis", {"SIM_WIND_SPD": 3.0, "SIM_WIND_DIR": 90.0})
+    used = _fly_both(sims, 4.0, at={500: _launch(57.0, model="thesis", thesis_window_s=0.5)})
+    assert used["steps in C"] > 0.5 * used["steps"]
+
+
+def test_a_guided_line_and_a_landing_are_the_same_floats():
+    sims = _pair(params={"SIM_WIND_SPD": 4.0, "SIM_WIND_DIR": 10.0, "SIM_WIND_TURB": 0.5})
+
+    def goto(sim: Simulation) -> None:
+        assert sim.autopilot.goto((20.0, -10.0, -45.0)).ok
+
+    def land(sim: Simulation) -> None:
+        assert sim.autopilot.set_mode(ModeId.LAND).ok
+
+    used = _fly_both(sims, 14.0, at={300: goto, 9000: land})
+    ref = sims[0]
+    assert abs(ref.state.pos_ned_m[0] - 20.0) < 1.5 and used["steps in C"] > 0.4 * used["steps"]
+
+
+def test_why_not_names_what_keeps_a_tick_in_python():
+    sim = _pair()[1]
+    sim.run_for(0.3)
+    sim.step(1)
+    while sim.t_us < sim._next_control_us:
+        sim.step(1)
+    assert quiet.why_not(sim) in (None, "a GPS solution or a 10 Hz check is due")
+    assert sim.autopilot.set_mode(ModeId.LOITER).ok
+    assert quiet.why_not(sim) == "mode LOITER"
+    sim.batch_ticks = False
+    assert quiet.why_not(sim) == "off"
