@@ -376,8 +376,11 @@ class Simulation:
         self._next_battery_us = t_us + BATTERY_PERIOD_US
         return self._next_battery_us
 
-    def step(self, n: int = 1) -> bool:
+    def step(self, n: int = 1, until: Callable[[], bool] | None = None) -> bool:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged.
+
+        ``until``, if given, is asked after every step or batch of steps: the call
+        returns (True) as soon as it answers True, on the step that made it so.
 
         Between the events that need a look after every step (a control tick, a
         recoil or push, a fault, a wind sample or a gust, the ground, the tube's exit,
@@ -390,6 +393,8 @@ class Simulation:
         while done < n:
             if self.status is not SimulationStatus.RUNNING:
                 return False
+            if until is not None and until():
+                return True
             t_us = self.t_us
             if has_ap and t_us >= self._next_control_us:
                 if self.batch_ticks:

@@ -56,10 +56,8 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
         row.update(launched=False, recovered=False, crashed=False, sim_s=0.0)
         return row
     monitor = sim.launch_monitor
-    end_us = t0 + int(study.max_duration_s * 1e6)
-    while not monitor.vehicle_done and sim.t_us < end_us:
-        if not sim.step(10):
-            break
+    # Until the vehicle's part of the report is final, on the very step, or max_duration_s.
+    sim.step(-(-int(study.max_duration_s * 1e6) // sim.dt_us), until=lambda: monitor.vehicle_done)
     report = monitor.report
     rocket = sim.finish_rocket(ROCKET_DT_S, ROCKET_MAX_S)
     p0 = report.launch_pos_ned_m
