@@ -19,6 +19,8 @@ from dataclasses import dataclass
 # discharge curve (flat between 20 % and 80 %, steep at both ends).
 _SOC = (0.0, 0.05, 0.10, 0.20, 0.30, 0.40, 0.50, 0.60, 0.70, 0.80, 0.90, 1.00)
 _CELL_V = (3.30, 3.50, 3.68, 3.74, 3.77, 3.80, 3.84, 3.88, 3.93, 4.00, 4.08, 4.20)
+#: The curve (states of charge, cell voltages), for the C twin of the battery tick (sitl/runtime/_quiet.c).
+CELL_CURVE = (_SOC, _CELL_V)
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,4 +73,7 @@ def battery_update(params: BatteryParams, state: BatteryState, shaft_power_w: fl
 
 def rotor_shaft_power_w(torque_coeff_nm_per_radps2: float, rotor_radps: tuple[float, ...]) -> float:
     """Aerodynamic power absorbed by the rotors, Σ k_m ω³ (W)."""
-    return torque_coeff_nm_per_radps2 * sum(abs(w) ** 3 for w in rotor_radps)
+    total = 0.0
+    for w in rotor_radps:  # summed in order, as sitl/runtime/_quiet.c does (sum() changed in 3.12)
+        total += abs(w) ** 3
+    return torque_coeff_nm_per_radps2 * total

@@ -32,6 +32,8 @@
 #define N_LAUNCH 10
 #define N_GUIDED 18
 #define N_MONITOR 15
+#define N_SOC 12
+#define N_BATTERY (11 + 2 * N_SOC)
 #define RAD_TO_DEG (180.0 / M_PI)
 
 /* Why the loop stopped (the first element of the result). */
@@ -52,6 +54,8 @@ typedef struct {
     int saturated;
     /* the launch monitor */
     double mon[6];           /* max pitch excursion, tilt, drift, altitude loss, gain; hold start (-1: None) */
+    double bat[3], bat_at_tick[3];  /* consumed mAh, voltage, current: now, and as the last tick was given it */
+    long long last_battery_us;
     /* the last tick's readings and target (for the Python objects) */
     long long tick_t_us;
     double truth_x[13], truth_w[4], imu[6], mag[3], baro[2], target[6];
@@ -95,9 +99,9 @@ static double next_normal(PyObject *buf, long *i)
 /* The arguments that stay the same through a batch. */
 typedef struct {
     long long period_us, dt_us, max_steps, stop_tick_us, battery_period_us;
-    double c[N_CONSTANTS], max_speed, sens[N_SENSORS], estc[N_EST], land[N_LAND], launch[N_LAUNCH],
+    double c[N_CONSTANTS], max_speed, batc[N_BATTERY], sens[N_SENSORS], estc[N_EST], land[N_LAND], launch[N_LAUNCH],
         guided[N_GUIDED], gains[N_GAINS], model[N_MODEL], spin_min, monc[N_MONITOR];
-    PyObject *noise, *wind_hook, *battery_hook, *rocket_hook, *sens_hist, *est_hist;
+    PyObject *noise, *wind_hook, *rocket_hook, *sens_hist, *est_hist;
 } Fixed;
 
 /* One control tick into q (a copy); 0 when Python must make it (q is then not to be kept). */
@@ -270,6 +274,37 @@ static int tick(Quiet *q, const Fixed *f, int *why)
     return 1;
 }
 
+/* physics/battery.py battery_update with rotor_shaft_power_w, as simulation.py _battery_tick calls them
+   (b: 0..2 the state, 3 k_m, 4 capacity mAh, 5 cells, 6 efficiency, 7 avionics A, 8 R, 9 voltage scale,
+   10 period µs, 11.. the cell curve's states of charge, then its voltages). */
+static void battery_tick(Quiet *q, const double *b)
+{
+    double dt = (double)(q->t_us - q->last_battery_us) * 1e-6;
+    double total = 0.0;
+    for (int i = 0; i < 4; i++) total += pow(fabs(q->w[i]), 3.0);
+    double shaft = b[3] * total;
+    double soc = pymax(0.0, 1.0 - q->bat[0] / b[4]);
+    soc = pymin(pymax(soc, 0.0), 1.0);
+    const double *socs = b + 11, *cell_v = b + 11 + N_SOC;
+    int i = 0;
+    while (i < N_SOC && !(socs[i] > soc)) i++;  /* bisect_right */
+    i -= 1;
+    if (i < 0) i = 0;
+    if (i > N_SOC - 2) i = N_SOC - 2;
+    double f = (soc - socs[i]) / (socs[i + 1] - socs[i]);
+    double v = b[5] * (cell_v[i] + f * (cell_v[i + 1] - cell_v[i]));
+    double ocv = b[9] == 1.0 ? v : v * b[9];
+    double power = pymax(shaft, 0.0) / b[6] + ocv * b[7];
+    double r = b[8];
+    double disc = ocv * ocv - 4.0 * r * power;
+    double current = disc > 0.0 ? (ocv - sqrt(disc)) / (2.0 * r) : ocv / (2.0 * r);
+    q->bat[0] = q->bat[0] + current * dt / 3.6;
+    q->bat[1] = ocv - current * r;
+    q->bat[2] = current;
+    q->last_battery_us = q->t_us;
+    q->next_battery_us = q->t_us + (long long)b[10];
+}
+
 /* A history entry for Python: (t, (a, b, c), (d, e, f)) or (t, a, b, c, d). */
 static int append_sensor_history(PyObject *list, long long t, const double *p, const double *v)
 {
@@ -328,7 +363,7 @@ static int monitor_look(Quiet *q, const Fixed *f)
 
 static PyObject *result(const Quiet *q, int why, long long steps, long long ticks)
 {
-    PyObject *out = PyTuple_New(16);
+    PyObject *out = PyTuple_New(18);
     if (out == NULL)
         return NULL;
 #define FLOATS(dst, src, n)                                                  \
@@ -343,9 +378,9 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
         PyTuple_SET_ITEM(out, dst, tp);                                      \
     } while (0)
     PyTuple_SET_ITEM(out, 0, Py_BuildValue("(iLL)", why, steps, ticks));
-    PyTuple_SET_ITEM(out, 1, Py_BuildValue("(LLLLLLLLl)", q->t_us, q->next_control_us, q->held_us,
+    PyTuple_SET_ITEM(out, 1, Py_BuildValue("(LLLLLLLLlL)", q->t_us, q->next_control_us, q->held_us,
                                            q->next_battery_us, q->monitor_due_us, q->ap_now_us, q->rocket_due_us,
-                                           q->tick_t_us, q->noise_i));
+                                           q->tick_t_us, q->noise_i, q->last_battery_us));
     double x17[17];
     memcpy(x17, q->x, sizeof q->x);
     memcpy(x17 + 13, q->w, sizeof q->w);
@@ -371,8 +406,10 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
                      q->desired_q[3]};
     FLOATS(14, cas, 6);
     FLOATS(15, q->mon, 6);
+    FLOATS(16, q->bat, 3);
+    FLOATS(17, q->bat_at_tick, 3);
 #undef FLOATS
-    for (int i = 0; i < 16; i++)
+    for (int i = 0; i < 18; i++)
         if (PyTuple_GET_ITEM(out, i) == NULL) {
             Py_DECREF(out);
             return NULL;
@@ -385,11 +422,11 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
  *             hooks, histories) -> 16-tuple; see quiet.py for every layout. */
 static PyObject *quiet_ticks(PyObject *self, PyObject *args)
 {
-    PyObject *times, *state, *thro, *windo, *co, *senso, *noise, *esto, *carried, *lando, *launcho, *guidedo,
+    PyObject *times, *state, *thro, *windo, *co, *bato, *senso, *noise, *esto, *carried, *lando, *launcho, *guidedo,
         *gainso, *pido, *modelo, *cascadeo, *monco, *mono, *hooks, *hist;
     double max_speed;
-    if (!PyArg_ParseTuple(args, "O!" "OOOO" "d" "O" "O!" "OOOOOOOOOOO" "O!O!", &PyTuple_Type, &times, &state, &thro, &windo, &co,
-                          &max_speed, &senso, &PyList_Type, &noise, &esto, &carried, &lando, &launcho, &guidedo,
+    if (!PyArg_ParseTuple(args, "O!" "OOOO" "d" "OO" "O!" "OOOOOOOOOOO" "O!O!", &PyTuple_Type, &times, &state, &thro,
+                          &windo, &co, &max_speed, &bato, &senso, &PyList_Type, &noise, &esto, &carried, &lando, &launcho, &guidedo,
                           &gainso, &pido, &modelo, &cascadeo, &monco, &mono, &PyTuple_Type, &hooks, &PyTuple_Type,
                           &hist))
         return NULL;
@@ -402,25 +439,25 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
                           &q.rocket_due_us, &noise_i))
         return NULL;
     q.noise_i = noise_i;
-    double x17[17], carry[11], cas[3];
+    double x17[17], carry[12], cas[3];
     if (read_floats(state, x17, 17, "state") || read_floats(thro, q.throttle, 4, "throttle")
         || read_floats(windo, q.wind, 3, "wind") || read_floats(co, f.c, N_CONSTANTS, "constants")
+        || read_floats(bato, f.batc, N_BATTERY, "battery")
         || read_floats(senso, f.sens, N_SENSORS, "sensors") || read_floats(esto, f.estc, N_EST, "estimator")
-        || read_floats(carried, carry, 11, "carried") || read_floats(lando, f.land, N_LAND, "land")
+        || read_floats(carried, carry, 12, "carried") || read_floats(lando, f.land, N_LAND, "land")
         || read_floats(launcho, f.launch, N_LAUNCH, "launch") || read_floats(guidedo, f.guided, N_GUIDED, "guided")
         || read_floats(gainso, f.gains, N_GAINS, "gains") || read_floats(pido, q.pid, N_PID, "pid")
         || read_floats(modelo, f.model, N_MODEL, "model") || read_floats(cascadeo, cas, 3, "cascade")
         || read_floats(monco, f.monc, N_MONITOR, "monitor") || read_floats(mono, q.mon, 6, "monitor state"))
         return NULL;
-    if (PyTuple_GET_SIZE(hooks) != 3 || PyTuple_GET_SIZE(hist) != 2) {
-        PyErr_SetString(PyExc_ValueError, "hooks: three (wind, battery, rocket); histories: two");
+    if (PyTuple_GET_SIZE(hooks) != 2 || PyTuple_GET_SIZE(hist) != 2) {
+        PyErr_SetString(PyExc_ValueError, "hooks: two (wind, rocket); histories: two");
         return NULL;
     }
     f.max_speed = max_speed;
     f.noise = noise;
     f.wind_hook = PyTuple_GET_ITEM(hooks, 0);
-    f.battery_hook = PyTuple_GET_ITEM(hooks, 1);
-    f.rocket_hook = PyTuple_GET_ITEM(hooks, 2);
+    f.rocket_hook = PyTuple_GET_ITEM(hooks, 1);
     f.sens_hist = PyTuple_GET_ITEM(hist, 0);
     f.est_hist = PyTuple_GET_ITEM(hist, 1);
     if (!PyList_Check(f.sens_hist) || !PyList_Check(f.est_hist)) {
@@ -441,6 +478,9 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
     q.collective = cas[1];
     f.spin_min = cas[2];
     q.tick_t_us = -1;
+    memcpy(q.bat, f.batc, sizeof q.bat);
+    memcpy(q.bat_at_tick, f.batc, sizeof q.bat);
+    q.last_battery_us = (long long)carry[11];
     const double *shift = f.estc + 28;
     int monitor_on = f.monc[0] != 0.0;
     long long steps = 0, ticks = 0;
@@ -454,18 +494,11 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
                 || (f.estc[0] != 0.0 && append_est_history(f.est_hist, n.t_us, n.est, shift)))
                 return NULL;
             n.next_control_us += f.period_us;
+            memcpy(n.bat_at_tick, n.bat, sizeof n.bat);
             q = n;
             ticks++;
-            if (q.t_us >= q.next_battery_us) {
-                PyObject *r = PyObject_CallFunction(f.battery_hook, "L(dddd)", q.t_us, q.w[0], q.w[1], q.w[2],
-                                                    q.w[3]);
-                if (r == NULL)
-                    return NULL;
-                q.next_battery_us = PyLong_AsLongLong(r);
-                Py_DECREF(r);
-                if (PyErr_Occurred())
-                    return NULL;
-            }
+            if (q.t_us >= q.next_battery_us)
+                battery_tick(&q, f.batc);
         }
         if (q.held_us >= 0 && q.t_us >= q.held_us) {
             /* simulation.py _sample_wind */

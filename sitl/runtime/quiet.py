@@ -35,6 +35,8 @@ from sitl.autopilot.control.position import POS, NavTarget
 from sitl.autopilot.launch import LaunchPhase
 from sitl.autopilot.modes import ModeId
 from sitl.autopilot.nav import LEASH_M
+from sitl.physics import battery
+from sitl.physics.battery import BatteryState
 from sitl.physics.model import VehicleState
 from sitl.physics.sensors import MAG_NED_GAUSS, BaroReading, ImuReading, Readings
 from sitl.runtime import launch_report, sensor_suite
@@ -146,7 +148,13 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     guided = ap.mode
     path = guided.path  # type: ignore[attr-defined]
     carried = (*est.omega, *est.accel_ned, est._baro_innov, _stamp(ld._since_us), _stamp(ap.launch._inside_since_us),
-               path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0)
+               path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0,
+               float(sim._last_battery_us))
+    b, bp = sim.battery, sim.vehicle.battery
+    battery_c = (b.consumed_mah, b.voltage_v, b.current_a, sim.vehicle.rotor.torque_coeff_nm_per_radps2,
+                 bp.capacity_mah, float(bp.cells), bp.power_efficiency, bp.avionics_current_a,
+                 bp.internal_resistance_ohm, world.battery_scale, float(sim.battery_period_us), *battery.CELL_CURVE[0],
+                 *battery.CELL_CURVE[1])
     land = (0.0, ap.model.weight_n, land_detector.LAND_DETECT_ALT_M, land_detector.LAND_DETECT_SPEED_MPS,
             land_detector.LAND_DETECT_S, land_detector.LOW_THRUST_FRACTION)
     seq = ap.launch
@@ -174,12 +182,6 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     else:
         monc = (0.0,) * 15
         mon = (0.0,) * 6
-    batteries: list[tuple[int, Any]] = []
-
-    def battery_hook(t_us: int, rotor: tuple[float, ...]) -> int:
-        batteries.append((t_us, sim.battery))  # what the tick at t_us was given
-        return sim._battery_tick(t_us, rotor)
-
     def wind_hook(t_us: int, alt_m: float, air_mps: float) -> tuple[float, float, float, int]:
         w = world.update(t_us, alt_m, air_mps)
         h = world.wind_held_until_us()
@@ -192,15 +194,15 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     sens_hist: list = []
     est_hist: list = []
     out = quiet_ticks(times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps,
-                      sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
-                      cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, battery_hook, rocket_hook),
+                      battery_c, sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
+                      cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, rocket_hook),
                       (sens_hist, est_hist))
     why, steps, ticks = out[0]
     if ticks == 0 and steps == 0:
         if why in _AT_TICK:
             sim._quiet_declined_us = sim.t_us
         return False, 0
-    _write_back(sim, out, estimating, batteries, sens_hist, est_hist)
+    _write_back(sim, out, estimating, sens_hist, est_hist)
     if why in _AT_TICK:
         sim._quiet_declined_us = sim.t_us
     monitor = sim.launch_monitor
@@ -220,13 +222,12 @@ def _unstamp(v: float) -> int | None:
 
 
 
-def _write_back(sim: Any, out: tuple, estimating: bool, batteries: list, sens_hist: list,
-                est_hist: list) -> None:
+def _write_back(sim: Any, out: tuple, estimating: bool, sens_hist: list, est_hist: list) -> None:
     """Put the C loop's state where the Python loop keeps it (as if Python had run those ticks)."""
     ap = sim.autopilot
     assert ap is not None
     (_, _, ticks), tm = out[0], out[1]
-    t_us, next_control, _held, _next_battery, monitor_due, ap_now, _rocket_due, tick_t, noise_i = tm
+    t_us, next_control, _held, next_battery, monitor_due, ap_now, _rocket_due, tick_t, noise_i, last_battery = tm
     x = out[2]
     sim.t_us = t_us
     sim._next_control_us = next_control
@@ -236,6 +237,8 @@ def _write_back(sim: Any, out: tuple, estimating: bool, batteries: list, sens_hi
     sim.throttle = out[3]
     if ticks == 0:
         return
+    sim.battery = BatteryState(*out[16])
+    sim._last_battery_us, sim._next_battery_us = last_battery, next_battery
     sensors = sim.sensors
     sensors._buf_i = noise_i
     hist = sensors._history
@@ -268,7 +271,7 @@ def _write_back(sim: Any, out: tuple, estimating: bool, batteries: list, sens_hi
     else:
         ap.state = VehicleState((tx[0], tx[1], tx[2]), (tx[3], tx[4], tx[5]), (tx[6], tx[7], tx[8], tx[9]),
                                 (tx[10], tx[11], tx[12]), (tx[13], tx[14], tx[15], tx[16]), False)
-    ap.battery = batteries[-1][1] if batteries and batteries[-1][0] == tick_t else sim.battery
+    ap.battery = BatteryState(*out[17])
     carried = out[12]
     ap.land_detector._since_us = _unstamp(carried[0])
     ap.launch._inside_since_us = _unstamp(carried[1])

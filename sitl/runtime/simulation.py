@@ -122,6 +122,9 @@ class Simulation:
         (kept in :attr:`seed`, so a run can be repeated).
     """
 
+    #: the battery's tick (µs): 100 Hz is plenty, its time constants are minutes
+    battery_period_us = BATTERY_PERIOD_US
+
     def __init__(self, vehicle: VehicleParams, *, scenario: str = "ground",
                  home: GeoPoint = DEFAULT_HOME, home_yaw_deg: float = 0.0,
                  param_overrides: dict[str, float] | None = None,

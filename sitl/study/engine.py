@@ -38,6 +38,14 @@ def local_workers() -> int:
         return max(1, os.cpu_count() or 1)
 
 
+def warm_up() -> None:
+    """On a worker: import the simulation and fly a moment of it (C extensions loaded, caches warm)."""
+    from sitl.config import load_vehicle
+    from sitl.runtime.simulation import Simulation
+
+    Simulation(load_vehicle("default").vehicle, scenario="hover50").run_for(0.05)
+
+
 def summarize(study: Study, table: Any, workers: int, wall_s: float, runs_done_now: int) -> dict[str, Any]:
     """``summary.json``: the study's figures and each point's statistics."""
     rows = table.to_pylist() if table is not None else []
@@ -60,6 +68,7 @@ def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int
     ``progress(done_now, count)`` is called as each batch is kept.  A
     KeyboardInterrupt cancels the rest (what finished is kept) and propagates.
     """
+    import dask
     from dask.distributed import Client, LocalCluster, as_completed
 
     missing = store.missing()
@@ -68,8 +77,11 @@ def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int
     cluster = None
     if scheduler is None:
         n = workers or local_workers()
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                               silence_logs=logging.ERROR)
+        # No dashboard, so no use for the workers' statistical profiler (it samples every thread's
+        # stack every 10 ms, taking the interpreter lock from the simulation).
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                   silence_logs=logging.ERROR)
         client = Client(cluster)
     else:
         client = Client(scheduler, timeout="20s")
@@ -78,6 +90,7 @@ def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int
     t0 = time.monotonic()
     try:
         client.wait_for_workers(1, timeout=WORKER_WAIT_S)  # a cluster whose workers are still joining
+        client.run(warm_up)  # the workers' imports are their start-up, not the study's time
         n_workers = len(client.scheduler_info()["workers"])
         t0 = time.monotonic()  # from here: the study's own time, not the cluster's start-up
         study_f, cfg_f = client.scatter(study, broadcast=True), client.scatter(cfg, broadcast=True)
