@@ -86,9 +86,94 @@ static PyObject *specific_force(PyObject *self, PyObject *args)
     return Py_BuildValue("(ddd)", f[0] * c[0], f[1] * c[0], f[2] * c[0]);
 }
 
+/* physics/wind.py profile_scale */
+static double profile_scale(int kind, double altitude, double ref_alt, double coef)
+{
+    double h = 0.0 > altitude ? 0.0 : altitude;
+    if (kind == 0) /* PROFILE_SQUARE_LAW */
+        return ref_alt > 0 && h < ref_alt ? sqrt(h / ref_alt) : 1.0;
+    if (kind == 2) { /* PROFILE_LINEAR */
+        double s = 1.0 + coef * (h - ref_alt);
+        return s > 0.0 ? s : 0.0;
+    }
+    return 1.0;
+}
+
+static void rocket_accel(const double *v, const double *wind, double k, double g, double *a)
+{
+    double r0 = v[0] - wind[0], r1 = v[1] - wind[1], r2 = v[2] - wind[2];
+    if (k == 0.0) {
+        a[0] = 0.0;
+        a[1] = 0.0;
+        a[2] = g;
+        return;
+    }
+    double s = sqrt(r0 * r0 + r1 * r1 + r2 * r2);
+    a[0] = -k * s * r0;
+    a[1] = -k * s * r1;
+    a[2] = g - k * s * r2;
+}
+
+/* physics/rocket.py py_coast (rocket_step in the steady wind at the rocket's height, step by step):
+   rocket_coast(p: 3, v: 3, dt, n, mass, drag_area, rho, g, profile: 9) -> (p, v, in_flight, steps) */
+static PyObject *rocket_coast(PyObject *self, PyObject *args)
+{
+    PyObject *po, *vo, *wo;
+    double dt, mass, area, rho, g, p[3], v[3], prof[9];
+    long n;
+    if (!PyArg_ParseTuple(args, "OOdlddddO", &po, &vo, &dt, &n, &mass, &area, &rho, &g, &wo))
+        return NULL;
+    if (read_floats(po, p, 3, "p") || read_floats(vo, v, 3, "v") || read_floats(wo, prof, 9, "profile"))
+        return NULL;
+    int flying = 1;
+    long steps = 0;
+    double k = 0.5 * rho * area / mass;
+    while (flying && steps < n) {
+        double scale = profile_scale((int)prof[6], -p[2], prof[7], prof[8]);
+        double wind[3] = {prof[0] + scale * prof[3], prof[1] + scale * prof[4], prof[2] + scale * prof[5]};
+        double h = 0.5 * dt, u[3], k1v[3], k2v[3], k3v[3], k4v[3], k1p[3], k2p[3], k3p[3], k4p[3];
+        for (int i = 0; i < 3; i++) k1p[i] = v[i];
+        rocket_accel(v, wind, k, g, k1v);
+        /* the stages' positions do not matter: the wind is held over the step */
+        for (int i = 0; i < 3; i++) u[i] = v[i] + h * k1v[i];
+        for (int i = 0; i < 3; i++) k2p[i] = u[i];
+        rocket_accel(u, wind, k, g, k2v);
+        for (int i = 0; i < 3; i++) u[i] = v[i] + h * k2v[i];
+        for (int i = 0; i < 3; i++) k3p[i] = u[i];
+        rocket_accel(u, wind, k, g, k3v);
+        for (int i = 0; i < 3; i++) u[i] = v[i] + dt * k3v[i];
+        for (int i = 0; i < 3; i++) k4p[i] = u[i];
+        rocket_accel(u, wind, k, g, k4v);
+        double s = dt / 6.0, p1[3], v1[3];
+        for (int i = 0; i < 3; i++) {
+            p1[i] = p[i] + s * (k1p[i] + 2 * k2p[i] + 2 * k3p[i] + k4p[i]);
+            v1[i] = v[i] + s * (k1v[i] + 2 * k2v[i] + 2 * k3v[i] + k4v[i]);
+        }
+        steps++;
+        if (!isfinite((p1[0] + p1[1] + p1[2]) + (v1[0] + v1[1] + v1[2]))) {
+            flying = 0; /* lost: keep the last finite state */
+            break;
+        }
+        if (p1[2] >= 0.0) {
+            double frac = p1[2] != p[2] ? p[2] / (p[2] - p1[2]) : 1.0;
+            for (int i = 0; i < 2; i++) p[i] = p[i] + frac * (p1[i] - p[i]);
+            p[2] = 0.0;
+            for (int i = 0; i < 3; i++) v[i] = v1[i];
+            flying = 0;
+            break;
+        }
+        for (int i = 0; i < 3; i++) {
+            p[i] = p1[i];
+            v[i] = v1[i];
+        }
+    }
+    return Py_BuildValue("((ddd)(ddd)il)", p[0], p[1], p[2], v[0], v[1], v[2], flying, steps);
+}
+
 static PyMethodDef methods[] = {
     {"rk4_step", rk4_step, METH_VARARGS, "One physics step (see sitl.physics.kernel.rk4_step)."},
     {"rk4_steps", rk4_steps, METH_VARARGS, "Up to n physics steps (see sitl.physics.kernel.rk4_steps)."},
+    {"rocket_coast", rocket_coast, METH_VARARGS, "The rocket's ballistic flight (see sitl.physics.rocket.py_coast)."},
     {"specific_force", specific_force, METH_VARARGS,
      "What an accelerometer reads (see sitl.physics.kernel.specific_force)."},
     {NULL, NULL, 0, NULL},

@@ -8,9 +8,16 @@ the impact point is interpolated inside the last step.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
+from typing import Callable
 
 from sitl.core.frames import Vec3
+from sitl.physics.wind import profile_scale
+
+#: The steady wind over height: (base NED, steady NED, profile kind, reference height, coefficient);
+#: the wind at height h is base + profile_scale(kind, h, ref, coef) * steady (see :mod:`.wind`).
+WindProfile = tuple[Vec3, Vec3, int, float, float]
 
 
 @dataclass(frozen=True, slots=True)
@@ -61,3 +68,43 @@ def rocket_step(state: RocketState, dt_s: float, mass_kg: float, drag_area_m2: f
         impact = tuple(a + frac * (b - a) for a, b in zip(p, p1))
         return RocketState((impact[0], impact[1], 0.0), v1, in_flight=False)  # type: ignore[arg-type]
     return RocketState(p1, v1)  # type: ignore[arg-type]
+
+
+def wind_at(profile: WindProfile, altitude_m: float) -> Vec3:
+    """The steady wind (NED, m/s) of ``profile`` at ``altitude_m``."""
+    base, steady, kind, ref_alt_m, coef = profile
+    scale = profile_scale(kind, altitude_m, ref_alt_m, coef)
+    return (base[0] + scale * steady[0], base[1] + scale * steady[1], base[2] + scale * steady[2])
+
+
+def py_coast(state: RocketState, dt_s: float, max_steps: int, mass_kg: float, drag_area_m2: float,
+             air_density_kgm3: float, gravity_mps2: float, profile: WindProfile) -> tuple[RocketState, int]:
+    """Up to ``max_steps`` of :func:`rocket_step`, each in the steady wind at the rocket's height,
+    until the rocket lands (or is lost); returns the state and the steps taken.  The reference
+    of ``_kernel.c``'s ``rocket_coast`` (:func:`coast` is the compiled one when it is built)."""
+    n = 0
+    while state.in_flight and n < max_steps:
+        state = rocket_step(state, dt_s, mass_kg, drag_area_m2, air_density_kgm3, gravity_mps2,
+                            wind_at(profile, -state.pos_ned_m[2]))
+        n += 1
+    return state, n
+
+
+def _c_coast(state: RocketState, dt_s: float, max_steps: int, mass_kg: float, drag_area_m2: float,
+             air_density_kgm3: float, gravity_mps2: float, profile: WindProfile) -> tuple[RocketState, int]:
+    if not state.in_flight:
+        return state, 0
+    base, steady, kind, ref_alt_m, coef = profile
+    p, v, flying, n = _rocket_coast(state.pos_ned_m, state.vel_ned_mps, dt_s, max_steps, mass_kg, drag_area_m2,
+                                    air_density_kgm3, gravity_mps2, (*base, *steady, float(kind), ref_alt_m, coef))
+    return RocketState(p, v, bool(flying)), n
+
+
+coast: Callable[..., tuple[RocketState, int]] = py_coast
+if os.environ.get("SITL_KERNEL", "") != "python":
+    try:
+        # the compiled twin
+        from sitl.physics._kernel import rocket_coast as _rocket_coast
+        coast = _c_coast
+    except ImportError:  # not built: the same flight, slower
+        pass

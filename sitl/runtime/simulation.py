@@ -56,7 +56,7 @@ from sitl.physics.model import (
 )
 from sitl.physics.params import VehicleParams
 from sitl.physics.recoil import tube as tube_model
-from sitl.physics.rocket import RocketState, rocket_step
+from sitl.physics.rocket import RocketState, coast, rocket_step
 from sitl.physics.rocket_flight import RocketBody, free_step
 from sitl.runtime import quiet, sensor_suite
 from sitl.runtime.launch_report import (
@@ -608,6 +608,14 @@ class Simulation:
             self._rocket_exit(self.t_us)
         rocket = self.rocket
         dt_us = int(dt_s * 1e6)
+        if rocket is not None and self._rocket_body is None:
+            # Ballistic: one call (the compiled coast when it is built; the same floats as the loop below).
+            v = self.vehicle
+            rocket, n = coast(rocket, dt_us * 1e-6, -(-int(max_s * 1e6) // dt_us), v.rocket.mass_kg,
+                              v.rocket.drag_area_m2, v.air_density_kgm3, v.gravity_mps2, self.world.wind_profile())
+            self._rocket_t_us += n * dt_us
+            self.rocket = rocket
+            return rocket
         t = 0
         while rocket is not None and rocket.in_flight and t < max_s * 1e6:
             rocket = self._fly_rocket(rocket, dt_us)

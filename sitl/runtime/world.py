@@ -187,6 +187,11 @@ class World:
             return None
         return self._next_wind_us
 
+    def wind_profile(self) -> tuple[Vec3, Vec3, int, float, float]:
+        """The steady wind over height (see :data:`sitl.physics.rocket.WindProfile`)."""
+        kind, ref_alt_m, coef = self._profile
+        return self.vehicle.aero.wind_ned_mps, self._steady, kind, ref_alt_m, coef
+
     def steady_wind(self, altitude_m: float) -> Vec3:
         """The steady wind (no turbulence or gust; NED, m/s) at a height: what carries the rocket,
         which flies too far and too fast for the vehicle's turbulence to apply to it."""

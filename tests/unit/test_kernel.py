@@ -125,3 +125,25 @@ def test_many_steps_in_one_call_are_the_single_steps(default_vehicle, engine):
     low = (0.0, 0.0, -0.5, 0.0, 0.0, 10.0, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     got, k = steps(low, (0.0,) * 4, (0.0,) * 4, (0.0,) * 9, 0.001, model.constants, 1000)
     assert 45 <= k <= 52 and got[2] >= 0.0
+
+
+@pytest.mark.parametrize("profile", [
+    ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 1, 0.0, 0.0),        # calm
+    ((1.0, -0.5, 0.0), (-6.0, 3.0, 0.2), 0, 60.0, 0.0),     # a square-law profile: stronger with height
+    ((0.0, 0.0, 0.0), (4.0, 4.0, 0.0), 2, 30.0, 0.01),      # linear
+])
+@pytest.mark.parametrize("drag_area_m2", [0.0, 0.004])
+def test_the_compiled_rocket_coast_is_the_step_by_step_flight(profile, drag_area_m2):
+    """rocket_coast in C against py_coast (rocket_step after rocket_step): the same floats, to the impact."""
+    from sitl.physics import rocket
+
+    if rocket.coast is rocket.py_coast:
+        pytest.skip("the compiled kernel is not built")
+    start = rocket.RocketState((0.0, 0.0, -50.0), (40.0, 10.0, -70.0))
+    ref, n_ref = rocket.py_coast(start, 0.02, 100_000, 1.0, drag_area_m2, 1.225, 9.80665, profile)
+    got, n_got = rocket.coast(start, 0.02, 100_000, 1.0, drag_area_m2, 1.225, 9.80665, profile)
+    assert not ref.in_flight and ref.pos_ned_m[2] == 0.0 and n_ref > 100
+    assert (got, n_got) == (ref, n_ref)
+    # Cut short, it stops in the air where the loop does.
+    assert rocket.coast(start, 0.02, 50, 1.0, drag_area_m2, 1.225, 9.80665, profile) == \
+        rocket.py_coast(start, 0.02, 50, 1.0, drag_area_m2, 1.225, 9.80665, profile)
