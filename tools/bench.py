@@ -16,11 +16,12 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
 * ``realtime``: one ``sitl --scenario hover50`` at real time with the default
   streams: CPU per wall second as a percentage of one core, start-up excluded
   (``realtime_cpu_pct``); then ``sitl --count N`` for each N of ``--fleet``
-  (10 and 40): its CPU and real-time factor, and ``vehicles_per_core``, the
+  (10, 40 and 100): its CPU and real-time factor, and ``vehicles_per_core``, the
   largest N that held 1.0x within 2 % (one process runs them all on one core);
-* ``dispersion``: the shipped momentum study (40 runs a point, 200 in all) on a
+* ``dispersion``: the shipped momentum study (100 runs a point, 500 in all) on a
   local Dask cluster of one worker, then two: ``launches_per_s`` and
-  ``dispersion_scaling`` (two over one), the clusters' start-up excluded;
+  ``dispersion_scaling`` (two over one), the clusters' start-up (and the workers'
+  imports) excluded;
 * ``memory``: the simulator process's peak resident memory while it runs as
   fast as possible with telemetry (``rss_mb``);
 * ``bisection``: ``tools/bisect_velocity.py --spawn --function velocity``, the
@@ -199,7 +200,7 @@ def bench_realtime(wall_s: float, counts: tuple[int, ...]) -> dict[str, float]:
     return out
 
 
-def bench_dispersion(runs_per_point: int = 40) -> dict[str, float]:
+def bench_dispersion(runs_per_point: int = 100) -> dict[str, float]:
     """The shipped momentum study on a local Dask cluster: runs per second with one worker
     (``launches_per_s``) and with two over one (``dispersion_scaling``); cluster start-up excluded."""
     import tempfile
@@ -276,7 +277,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--acks", type=int, default=300, help="command round trips to time (default 300)")
     ap.add_argument("--realtime-seconds", type=float, default=15.0,
                     help="wall seconds each real-time CPU measurement lasts (default 15)")
-    ap.add_argument("--fleet", default="10,40", help="vehicle counts tried at real time in one process (10,40)")
+    ap.add_argument("--fleet", default="10,40,100",
+                    help="vehicle counts tried at real time in one process (10,40,100; 100 is --count's most)")
     args = ap.parse_args(argv)
     if args.sim_seconds <= 0 or args.repeats < 1 or args.rotorpy_seconds <= 0:
         ap.error("durations must be positive and --repeats at least 1")
@@ -306,7 +308,7 @@ def main(argv: list[str] | None = None) -> int:
           "with --wake-hz 10); "
           + "; ".join(f"{n}: {out[f'realtime_{n}_cpu_pct']} %, {out[f'realtime_{n}_rtf']}x" for n in counts)
           + f"; {out['vehicles_per_core']} held 1.0x per core")
-    print("dispersion study (tools/studies/momentum_wind.yaml, 200 runs) on 1 and 2 local Dask workers ...",
+    print("dispersion study (tools/studies/momentum_wind.yaml, 500 runs) on 1 and 2 local Dask workers ...",
           flush=True)
     out.update(bench_dispersion())
     print(f"  {out['launches_per_s']} launches/s on one worker, {out['launches_per_s_2_workers']} on two "

@@ -28,7 +28,7 @@
 
 #define N_SENSORS 17
 #define N_EST 32
-#define N_LAND 6
+#define N_LAND 5
 #define N_LAUNCH 10
 #define N_GUIDED 18
 #define N_MONITOR 15
@@ -194,11 +194,11 @@ static int tick(Quiet *q, const Fixed *f, int *why)
         const double *ld = f->land;
         double alt = -pos[2];
         double speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
-        int low_thrust = q->collective < ld[5] * ld[1];
-        if (alt < ld[2] && speed < ld[3] && low_thrust) {
+        int low_thrust = q->collective < ld[4] * ld[0];
+        if (alt < ld[1] && speed < ld[2] && low_thrust) {
             if (q->land_since < 0.0)
                 q->land_since = (double)t;
-            if (((double)t - q->land_since) * 1e-6 >= ld[4]) {
+            if (((double)t - q->land_since) * 1e-6 >= ld[3]) {
                 *why = STOP_AUTOPILOT; /* a touchdown: the mode and the events are Python's */
                 return 0;
             }
@@ -417,9 +417,9 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
     return out;
 }
 
-/* quiet_ticks(times, state17, throttle4, wind3, constants44, max_speed, sensors17, noise list, est32,
- *             carried, land6, launch13, guided20, gains42, pid24, model28, cascade3, monitor15, monitor6,
- *             hooks, histories) -> 16-tuple; see quiet.py for every layout. */
+/* quiet_ticks(times, state, throttle, wind, constants, max_speed, battery, sensors, noise, estimator, carried,
+ *             land, launch, guided, gains, pid, model, cascade, monitor, monitor_state, hooks, histories)
+ *   -> 18-tuple; sitl/runtime/quiet.py's docstring gives every layout. */
 static PyObject *quiet_ticks(PyObject *self, PyObject *args)
 {
     PyObject *times, *state, *thro, *windo, *co, *bato, *senso, *noise, *esto, *carried, *lando, *launcho, *guidedo,

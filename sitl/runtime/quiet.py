@@ -21,6 +21,40 @@ runs every tick in Python.
 A vehicle is quiet (:func:`why_not` is None) when it is armed and flying in
 GUIDED without a velocity setpoint or a heading goal, with no launch pending or
 in its open-loop window, and the world has no fault, push or gust under way.
+
+The C call's layouts (µs are integers, -1 is None; the rest floats)::
+
+    times (12)     t, next control tick, control period, physics step, steps at most, first tick
+                   Python must make, wind held until (-1 calm), next battery tick, next monitor
+                   look, the autopilot's last tick, the rocket's next step (-1 none), noise index
+    state (17)     the kernel's x (13) and rotor speeds (4); then throttle (4), the held wind NED
+                   (3), the kernel's constants (44) and the rotors' top speed
+    battery (35)   consumed mAh, voltage, current, k_m, capacity mAh, cells, efficiency,
+                   avionics A, R, voltage scale, period µs, the cell curve (12 SOC, 12 V)
+    sensors (17)   accel σ, gyro σ (rad/s), noise throttle, accel bias (3), gyro bias (3),
+                   compass σ, baro on, baro σ, baro glitch, home altitude, earth field (3)
+    noise          the sensor suite's list of drawn normals (read from the index on)
+    estimator (32) on, x (14), GPS acceleration (3), g, KP_TILT, KP_YAW, KI_BIAS, tilt trust,
+                   field heading, baro reference, BARO_K1..K3, the history's shift (4)
+    carried (12)   estimator rates (3), acceleration (3), baro innovation; land detector's
+                   since, recovery's inside-since, path s, path speed, last battery tick
+    land (5)       weight N, then land_detector's altitude, speed, time and thrust fraction
+    launch (10)    recovering, point (3), tilt before, recovery radius, altitude, speed, tilt, hold
+    guided (18)    on a path, hold point (3), heading, path start (3), direction (3), length,
+                   top speed, acceleration, end (3), leash
+    cascade        gains (42), pid (24), model (28): engine.py's; (saturated, collective, spin min)
+    monitor (15)   0 none / 1 tracking / 2 the rocket only, t0, pitch before, launch point N, E,
+                   tilt before, launch altitude, recovery radius, altitude, speed, tilt, hold,
+                   the observation limit, launch point D, period µs; and its state (6): largest
+                   pitch excursion, tilt, drift, height loss, gain, hold start
+    hooks          wind(t, altitude, airspeed) -> (N, E, D, held until); rocket(t) -> next due
+    histories      two lists: the sensors' (t, pos, vel) and the estimator's (t, N, E, vN, vE)
+
+It returns (why stopped, steps, ticks), the times (t, next tick, held until, next battery,
+next look, last tick, rocket due, the last tick's t, noise index, last battery), the state
+(17), throttle, wind, estimator x, (rates, acceleration, baro innovation), the truth at the
+last tick (17), IMU (6), compass (3), baro (2), target (6), the carried four, pid, (saturated,
+collective, desired attitude), the monitor's state, the battery now and as the last tick saw it.
 """
 
 from __future__ import annotations
@@ -155,7 +189,7 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
                  bp.capacity_mah, float(bp.cells), bp.power_efficiency, bp.avionics_current_a,
                  bp.internal_resistance_ohm, world.battery_scale, float(sim.battery_period_us), *battery.CELL_CURVE[0],
                  *battery.CELL_CURVE[1])
-    land = (0.0, ap.model.weight_n, land_detector.LAND_DETECT_ALT_M, land_detector.LAND_DETECT_SPEED_MPS,
+    land = (ap.model.weight_n, land_detector.LAND_DETECT_ALT_M, land_detector.LAND_DETECT_SPEED_MPS,
             land_detector.LAND_DETECT_S, land_detector.LOW_THRUST_FRACTION)
     seq = ap.launch
     recovering = seq.phase is LaunchPhase.RECOVERING
