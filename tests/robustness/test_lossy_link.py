@@ -123,7 +123,9 @@ def test_mission_upload_and_download_complete_by_retries(lossy):
         except Exception:
             if attempt == 2:
                 raise
-    got = c.download_mission(timeout_s=30.0)
+    # A round trip fails 36 % of the time at 20 % loss each way: 12 requests an item leave it a
+    # 5e-6 chance of never arriving (the client's default 8 left 3e-4 an item, which a CI run met).
+    got = c.download_mission(timeout_s=30.0, retries=12)
     assert [(m.seq, m.x, m.y) for m in got] == [(i.seq, i.x, i.y) for i in items]
     assert proxy.stats["dropped"] > 5 and proxy.stats["duplicated"] > 0 and proxy.stats["reordered"] > 0
     print(f"lossy link: {proxy.stats}")  # the README's Reliability figures (pytest -s)
