@@ -389,7 +389,9 @@ class Simulation:
         recoil or push, a fault, a wind sample or a gust, the ground, the tube's exit,
         the rocket's and the monitor's periods), the plain steps of a vehicle in the air run in one
         kernel call (:func:`~sitl.physics.model.steps_in_flight`): the same floats as
-        one call per step, without the interpreter between them.
+        one call per step, without the interpreter between them.  A vehicle in quiet flight
+        (GUIDED, holding or flying a line) has its ticks and steps run in C altogether
+        (:mod:`sitl.runtime.quiet`, while :attr:`batch_ticks`): the same floats again.
         """
         has_ap = self.autopilot is not None
         done = 0
