@@ -19,7 +19,7 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
   (10, 40 and 100): its CPU and real-time factor, and ``vehicles_per_core``, the
   largest N that held 1.0x within 2 % (one process runs them all on one core);
 * ``dispersion``: the shipped momentum study (100 runs a point, 500 in all) on a
-  local Dask cluster of one worker, then two: ``launches_per_s`` and
+  local Dask cluster of one worker, then two, twice, the best of each: ``launches_per_s`` and
   ``dispersion_scaling`` (two over one), the clusters' start-up (and the workers'
   imports) excluded;
 * ``memory``: the simulator process's peak resident memory while it runs as
@@ -200,9 +200,11 @@ def bench_realtime(wall_s: float, counts: tuple[int, ...]) -> dict[str, float]:
     return out
 
 
-def bench_dispersion(runs_per_point: int = 100) -> dict[str, float]:
+def bench_dispersion(runs_per_point: int = 100, repeats: int = 2) -> dict[str, float]:
     """The shipped momentum study on a local Dask cluster: runs per second with one worker
-    (``launches_per_s``) and with two over one (``dispersion_scaling``); cluster start-up excluded."""
+    (``launches_per_s``) and with two over one (``dispersion_scaling``); cluster start-up excluded.
+    One worker and two alternate ``repeats`` times and the best of each counts, as elsewhere here:
+    the machine's speed drifts between runs of a few seconds each."""
     import tempfile
     from dataclasses import replace
     from pathlib import Path
@@ -216,13 +218,13 @@ def bench_dispersion(runs_per_point: int = 100) -> dict[str, float]:
     # Batches of 10: enough tasks that two workers share them evenly.
     study = replace(load_study(path, runs_per_point), batch=10)
     cfg = load_vehicle(study.vehicle)
-    rate = {}
-    for workers in (1, 2):
+    rate = {1: 0.0, 2: 0.0}
+    for workers in (1, 2) * repeats:
         with tempfile.TemporaryDirectory() as tmp:
             store = ResultStore(Path(tmp) / "out", study)
             store.open()
             _, done, wall_s = run_study(study, cfg, store, workers)
-            rate[workers] = done / wall_s
+            rate[workers] = max(rate[workers], done / wall_s)
     return {"launches_per_s": round(rate[1], 2), "launches_per_s_2_workers": round(rate[2], 2),
             "dispersion_scaling": round(rate[2] / rate[1], 3)}
 
