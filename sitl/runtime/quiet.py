@@ -91,11 +91,14 @@ NONE = -1
 STOP_STEPS, STOP_TICK, STOP_AUTOPILOT, STOP_NOISE, STOP_PHYSICS, STOP_MONITOR, STOP_WIND, STOP_ROCKET = range(8)
 #: Stops at a tick Python must make: do not ask the C loop again at that tick.
 _AT_TICK = (STOP_TICK, STOP_AUTOPILOT, STOP_NOISE)
-_FAR = 1 << 62
 
 
 def why_not(sim: Any) -> str | None:
-    """None when the tick due now may start a quiet batch; otherwise the reason it may not."""
+    """None when the tick due now may start a quiet batch; otherwise the reason it may not.
+
+    ``sim`` is the :class:`~sitl.runtime.simulation.Simulation` (typed ``Any`` here: that module
+    imports this one), whose private state this module reads and writes as its own loop would.
+    """
     ap = sim.autopilot
     if quiet_ticks is None or not sim.batch_ticks:
         return "off"
