@@ -30,11 +30,11 @@ it can be); this class keeps the state, the corrections and the health.
 from __future__ import annotations
 
 import math
-from collections import deque
 from dataclasses import dataclass
 
 from sitl.autopilot import estimator_kernel
 from sitl.core.frames import Quat, Vec3, quat_conjugate, quat_multiply
+from sitl.core.history import History
 from sitl.core.params import INT8, ParamDef
 from sitl.physics.sensors import FIX_3D, MAG_NED_GAUSS, Readings
 
@@ -101,7 +101,7 @@ class Estimator:
         self.accel_ned: Vec3 = (0.0, 0.0, 0.0)
         self.t_us = t_us
         #: (t, north, east, v north, v east) of the estimate at each tick, less :attr:`_shift` then
-        self._history: deque[tuple[int, float, float, float, float]] = deque()
+        self._history = History(4, HISTORY_S * 1e6)
         #: the horizontal corrections applied so far (north, east, v north, v east): an entry of the
         #: history, corrected as if they had been applied then, is entry + shift now
         self._shift = [0.0, 0.0, 0.0, 0.0]
@@ -157,9 +157,7 @@ class Estimator:
         if r.baro is not None:
             self._baro(r.baro.altitude_m, dt_s)
         sh = self._shift
-        self._history.append((r.t_us, x[4] - sh[0], x[5] - sh[1], x[7] - sh[2], x[8] - sh[3]))
-        while self._history[0][0] < r.t_us - HISTORY_S * 1e6:
-            self._history.popleft()
+        self._history.append(r.t_us, (x[4] - sh[0], x[5] - sh[1], x[7] - sh[2], x[8] - sh[3]))
         if r.gps is not None and r.gps.fix_type >= FIX_3D:
             self._gps(r)
 
@@ -178,11 +176,7 @@ class Estimator:
         gps = r.gps
         assert gps is not None
         # The estimate at the moment the solution describes.
-        past = self._history[0]
-        for e in self._history:
-            if e[0] > gps.t_us:
-                break
-            past = e
+        past = self._history.at_or_before(gps.t_us)
         dt = (r.t_us - self._last_gps_us) * 1e-6 if self._gps_seen else 0.0
         self._last_gps_us, self._gps_seen = r.t_us, True
         if self._last_gps_vel is not None and 0.0 < dt <= GPS_TIMEOUT_S:

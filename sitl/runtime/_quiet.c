@@ -101,7 +101,7 @@ typedef struct {
     long long period_us, dt_us, max_steps, stop_tick_us, battery_period_us;
     double c[N_CONSTANTS], max_speed, batc[N_BATTERY], sens[N_SENSORS], estc[N_EST], land[N_LAND], launch[N_LAUNCH],
         guided[N_GUIDED], gains[N_GAINS], model[N_MODEL], spin_min, monc[N_MONITOR];
-    PyObject *noise, *wind_hook, *rocket_hook, *sens_hist, *est_hist;
+    PyObject *noise, *wind_hook, *rocket_hook;
 } Fixed;
 
 /* One control tick into q (a copy); 0 when Python must make it (q is then not to be kept). */
@@ -305,25 +305,43 @@ static void battery_tick(Quiet *q, const double *b)
     q->next_battery_us = q->t_us + (long long)b[10];
 }
 
-/* A history entry for Python: (t, (a, b, c), (d, e, f)) or (t, a, b, c, d). */
-static int append_sensor_history(PyObject *list, long long t, const double *p, const double *v)
+/* Rows of doubles for a sitl.core.history.History (handed over as one bytes). */
+typedef struct {
+    double *d;
+    size_t n, cap;
+} Rows;
+
+static int rows_add(Rows *r, const double *v, size_t k)
 {
-    PyObject *e = Py_BuildValue("(L(ddd)(ddd))", t, p[0], p[1], p[2], v[0], v[1], v[2]);
-    if (e == NULL)
-        return -1;
-    int r = PyList_Append(list, e);
-    Py_DECREF(e);
-    return r;
+    if (r->n + k > r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 512;
+        while (cap < r->n + k) cap *= 2;
+        double *d = realloc(r->d, cap * sizeof(double));
+        if (d == NULL) {
+            PyErr_NoMemory();
+            return -1;
+        }
+        r->d = d;
+        r->cap = cap;
+    }
+    memcpy(r->d + r->n, v, k * sizeof(double));
+    r->n += k;
+    return 0;
 }
 
-static int append_est_history(PyObject *list, long long t, const double *x, const double *sh)
+/* The rows of one tick: the sensors' delay line (t, position, velocity) and the estimator's past
+   state (t, north, east, v north, v east, less the history's shift). */
+static int add_history(Rows *sens, Rows *est, const Quiet *n, const double *est_shift, int estimating)
 {
-    PyObject *e = Py_BuildValue("(Ldddd)", t, x[4] - sh[0], x[5] - sh[1], x[7] - sh[2], x[8] - sh[3]);
-    if (e == NULL)
+    double t = (double)n->t_us, *x = (double *)n->truth_x;
+    double s[7] = {t, x[0], x[1], x[2], x[3], x[4], x[5]};
+    if (rows_add(sens, s, 7))
         return -1;
-    int r = PyList_Append(list, e);
-    Py_DECREF(e);
-    return r;
+    if (!estimating)
+        return 0;
+    const double *e = n->est, *sh = est_shift;
+    double r[5] = {t, e[4] - sh[0], e[5] - sh[1], e[7] - sh[2], e[8] - sh[3]};
+    return rows_add(est, r, 5);
 }
 
 /* The launch monitor's look after a physics segment (launch_report.py LaunchMonitor._track_vehicle);
@@ -418,17 +436,20 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
 }
 
 /* quiet_ticks(times, state, throttle, wind, constants, max_speed, battery, sensors, noise, estimator, carried,
- *             land, launch, guided, gains, pid, model, cascade, monitor, monitor_state, hooks, histories)
- *   -> 18-tuple; sitl/runtime/quiet.py's docstring gives every layout. */
+ *             land, launch, guided, gains, pid, model, cascade, monitor, monitor_state, hooks)
+ *   -> (18-tuple, the sensors' history rows, the estimator's history rows as bytes of doubles);
+ *   sitl/runtime/quiet.py's docstring gives every layout. */
+static PyObject *run(Quiet q, Fixed *f, Rows *sens, Rows *est);
+
 static PyObject *quiet_ticks(PyObject *self, PyObject *args)
 {
     PyObject *times, *state, *thro, *windo, *co, *bato, *senso, *noise, *esto, *carried, *lando, *launcho, *guidedo,
-        *gainso, *pido, *modelo, *cascadeo, *monco, *mono, *hooks, *hist;
+        *gainso, *pido, *modelo, *cascadeo, *monco, *mono, *hooks;
     double max_speed;
-    if (!PyArg_ParseTuple(args, "O!" "OOOO" "d" "OO" "O!" "OOOOOOOOOOO" "O!O!", &PyTuple_Type, &times, &state, &thro,
-                          &windo, &co, &max_speed, &bato, &senso, &PyList_Type, &noise, &esto, &carried, &lando, &launcho, &guidedo,
-                          &gainso, &pido, &modelo, &cascadeo, &monco, &mono, &PyTuple_Type, &hooks, &PyTuple_Type,
-                          &hist))
+    if (!PyArg_ParseTuple(args, "O!" "OOOO" "d" "OO" "O!" "OOOOOOOOOOO" "O!", &PyTuple_Type, &times, &state, &thro,
+                          &windo, &co, &max_speed, &bato, &senso, &PyList_Type, &noise, &esto, &carried, &lando,
+                          &launcho, &guidedo, &gainso, &pido, &modelo, &cascadeo, &monco, &mono, &PyTuple_Type,
+                          &hooks))
         return NULL;
     Quiet q;
     Fixed f;
@@ -450,20 +471,14 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
         || read_floats(modelo, f.model, N_MODEL, "model") || read_floats(cascadeo, cas, 3, "cascade")
         || read_floats(monco, f.monc, N_MONITOR, "monitor") || read_floats(mono, q.mon, 6, "monitor state"))
         return NULL;
-    if (PyTuple_GET_SIZE(hooks) != 2 || PyTuple_GET_SIZE(hist) != 2) {
-        PyErr_SetString(PyExc_ValueError, "hooks: two (wind, rocket); histories: two");
+    if (PyTuple_GET_SIZE(hooks) != 2) {
+        PyErr_SetString(PyExc_ValueError, "hooks: two (wind, rocket)");
         return NULL;
     }
     f.max_speed = max_speed;
     f.noise = noise;
     f.wind_hook = PyTuple_GET_ITEM(hooks, 0);
     f.rocket_hook = PyTuple_GET_ITEM(hooks, 1);
-    f.sens_hist = PyTuple_GET_ITEM(hist, 0);
-    f.est_hist = PyTuple_GET_ITEM(hist, 1);
-    if (!PyList_Check(f.sens_hist) || !PyList_Check(f.est_hist)) {
-        PyErr_SetString(PyExc_TypeError, "histories: two lists");
-        return NULL;
-    }
     memcpy(q.x, x17, 13 * sizeof(double));
     memcpy(q.w, x17 + 13, 4 * sizeof(double));
     memcpy(q.est, f.estc + 1, 14 * sizeof(double));
@@ -481,6 +496,17 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
     memcpy(q.bat, f.batc, sizeof q.bat);
     memcpy(q.bat_at_tick, f.batc, sizeof q.bat);
     q.last_battery_us = (long long)carry[11];
+    Rows sens = {NULL, 0, 0}, est = {NULL, 0, 0};
+    PyObject *out = run(q, &f, &sens, &est);
+    free(sens.d);
+    free(est.d);
+    return out;
+}
+
+/* The loop itself (see the file's comment); the result, with the history rows appended. */
+static PyObject *run(Quiet q, Fixed *fp, Rows *sens, Rows *est)
+{
+    const Fixed f = *fp;
     const double *shift = f.estc + 28;
     int monitor_on = f.monc[0] != 0.0;
     long long steps = 0, ticks = 0;
@@ -490,8 +516,7 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
             Quiet n = q;
             if (!tick(&n, &f, &why))
                 break;
-            if (append_sensor_history(f.sens_hist, n.t_us, n.truth_x, n.truth_x + 3)
-                || (f.estc[0] != 0.0 && append_est_history(f.est_hist, n.t_us, n.est, shift)))
+            if (add_history(sens, est, &n, shift, f.estc[0] != 0.0))
                 return NULL;
             n.next_control_us += f.period_us;
             memcpy(n.bat_at_tick, n.bat, sizeof n.bat);
@@ -594,7 +619,16 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
             q = n;
         }
     }
-    return result(&q, why, steps, ticks);
+    PyObject *out = result(&q, why, steps, ticks);
+    if (out == NULL)
+        return NULL;
+    PyObject *sb = PyBytes_FromStringAndSize((const char *)sens->d, (Py_ssize_t)(sens->n * sizeof(double)));
+    PyObject *eb = PyBytes_FromStringAndSize((const char *)est->d, (Py_ssize_t)(est->n * sizeof(double)));
+    PyObject *full = sb && eb ? PyTuple_Pack(3, out, sb, eb) : NULL;
+    Py_XDECREF(sb);
+    Py_XDECREF(eb);
+    Py_DECREF(out);
+    return full;
 }
 
 static PyMethodDef methods[] = {

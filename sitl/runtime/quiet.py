@@ -48,9 +48,10 @@ The C call's layouts (µs are integers, -1 is None; the rest floats)::
                    the observation limit, launch point D, period µs; and its state (6): largest
                    pitch excursion, tilt, drift, height loss, gain, hold start
     hooks          wind(t, altitude, airspeed) -> (N, E, D, held until); rocket(t) -> next due
-    histories      two lists: the sensors' (t, pos, vel) and the estimator's (t, N, E, vN, vE)
 
-It returns (why stopped, steps, ticks), the times (t, next tick, held until, next battery,
+It returns three things: the batch's history rows as ``bytes`` of doubles, the sensors' (t,
+position, velocity) and the estimator's (t, N, E, vN, vE; see :class:`~sitl.core.history.History`),
+after this 18-tuple: (why stopped, steps, ticks), the times (t, next tick, held until, next battery,
 next look, last tick, rocket due, the last tick's t, noise index, last battery), the state
 (17), throttle, wind, estimator x, (rates, acceleration, baro innovation), the truth at the
 last tick (17), IMU (6), compass (3), baro (2), target (6), the carried four, pid, (saturated,
@@ -73,7 +74,7 @@ from sitl.physics import battery
 from sitl.physics.battery import BatteryState
 from sitl.physics.model import VehicleState
 from sitl.physics.sensors import MAG_NED_GAUSS, BaroReading, ImuReading, Readings
-from sitl.runtime import launch_report, sensor_suite
+from sitl.runtime import launch_report
 
 quiet_ticks: Any = None
 #: "c" when quiet ticks run in C, "off" when every tick runs in Python.
@@ -228,18 +229,15 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
         rocket = sim._fly_rocket_to(t_us)
         return t_us + launch_report.ROCKET_PERIOD_US if rocket.in_flight else NONE
 
-    sens_hist: list = []
-    est_hist: list = []
-    out = quiet_ticks(times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps,
+    out, sens_rows, est_rows = quiet_ticks(times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps,
                       battery_c, sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
-                      cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, rocket_hook),
-                      (sens_hist, est_hist))
+                      cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, rocket_hook))
     why, steps, ticks = out[0]
     if ticks == 0 and steps == 0:
         if why in _AT_TICK:
             sim._quiet_declined_us = sim.t_us
         return False, 0
-    _write_back(sim, out, estimating, sens_hist, est_hist)
+    _write_back(sim, out, estimating, sens_rows, est_rows)
     if why in _AT_TICK:
         sim._quiet_declined_us = sim.t_us
     monitor = sim.launch_monitor
@@ -259,7 +257,7 @@ def _unstamp(v: float) -> int | None:
 
 
 
-def _write_back(sim: Any, out: tuple, estimating: bool, sens_hist: list, est_hist: list) -> None:
+def _write_back(sim: Any, out: tuple, estimating: bool, sens_rows: bytes, est_rows: bytes) -> None:
     """Put the C loop's state where the Python loop keeps it (as if Python had run those ticks)."""
     ap = sim.autopilot
     assert ap is not None
@@ -278,10 +276,7 @@ def _write_back(sim: Any, out: tuple, estimating: bool, sens_hist: list, est_his
     sim._last_battery_us, sim._next_battery_us = last_battery, next_battery
     sensors = sim.sensors
     sensors._buf_i = noise_i
-    hist = sensors._history
-    hist.extend(sens_hist)
-    while hist[0][0] < tick_t - sensor_suite.HISTORY_US:
-        hist.popleft()
+    sensors._history.extend_bytes(sens_rows, tick_t)
     imu = out[8]
     baro = BaroReading(out[10][0], out[10][1]) if sensors._baro_on else None
     if baro is not None:
@@ -299,10 +294,7 @@ def _write_back(sim: Any, out: tuple, estimating: bool, sens_hist: list, est_his
         est.accel_ned = (extra[3], extra[4], extra[5])
         est._baro_innov = extra[6]
         est.t_us = tick_t
-        eh = est._history
-        eh.extend(est_hist)
-        while eh[0][0] < tick_t - estimator_mod.HISTORY_S * 1e6:
-            eh.popleft()
+        est._history.extend_bytes(est_rows, tick_t)
         ap.state = VehicleState((e[4], e[5], e[6]), (e[7], e[8], e[9]), (e[0], e[1], e[2], e[3]), est.omega,
                                 (tx[13], tx[14], tx[15], tx[16]), False)
     else:

@@ -24,11 +24,11 @@ as well), so the default vehicle's sensors read the truth.
 from __future__ import annotations
 
 import math
-from collections import deque
 from typing import Any
 
 from sitl.core.frames import Vec3
 from sitl.core.geo import GeoPoint, LocalFrame
+from sitl.core.history import History
 from sitl.core.params import INT8, INT16, ParamDef, ParamStore
 from sitl.physics import sensors
 from sitl.physics.model import VehicleState
@@ -67,7 +67,8 @@ class SensorSuite:
         self.params = params
         self.local = local
         self.rng = rng
-        self._history: deque[tuple[int, Vec3, Vec3]] = deque()
+        #: the truth at each tick, (t, position NED, velocity NED): the GPS's delay line
+        self._history = History(6, HISTORY_US)
         self._next_gps_us = 0
         self.last: sensors.Readings | None = None
         self.last_gps: sensors.GpsReading | None = None
@@ -117,9 +118,7 @@ class SensorSuite:
             baro = sensors.baro_reading(self.local.home.alt_m - truth.pos_ned_m[2], sigma, self._baro_glitch,
                                         self._normals(1)[0] if sigma > 0.0 else 0.0)
             self.last_baro = baro
-        self._history.append((t_us, truth.pos_ned_m, truth.vel_ned_mps))
-        while self._history and self._history[0][0] < t_us - HISTORY_US:
-            self._history.popleft()
+        self._history.append(t_us, (*truth.pos_ned_m, *truth.vel_ned_mps))
         gps = None
         if t_us >= self._next_gps_us:
             self._next_gps_us = t_us + self._gps_period_us
@@ -152,12 +151,7 @@ class SensorSuite:
 
     def _gps(self, t_us: int) -> sensors.GpsReading:
         p = self.params
-        when = t_us - self._lag_us
-        entry = self._history[0]
-        for e in self._history:
-            if e[0] > when:
-                break
-            entry = e
+        e = self._history.at_or_before(t_us - self._lag_us)
         locked = p.get_int("SIM_GPS1_ENABLE") == 1 and p.get_int("SIM_GPS1_JAM") == 0
         gx, gy = p.get("SIM_GPS1_GLTCH_X"), p.get("SIM_GPS1_GLTCH_Y")
         glitch_ne: Vec3 = (0.0, 0.0, -p.get("SIM_GPS1_GLTCH_Z"))
@@ -166,5 +160,5 @@ class SensorSuite:
             shifted = self.local.geodetic_to_ned(GeoPoint(home.lat_deg + gx, home.lon_deg + gy, home.alt_m))
             glitch_ne = (shifted[0], shifted[1], glitch_ne[2])
         sigma = p.get("SIM_GPS1_NOISE")
-        return sensors.gps_reading(entry[0], entry[1], entry[2], sigma, glitch_ne, (gx, gy),
+        return sensors.gps_reading(int(e[0]), (e[1], e[2], e[3]), (e[4], e[5], e[6]), sigma, glitch_ne, (gx, gy),
                                    p.get_int("SIM_GPS1_NUMSATS"), locked, self._normals(6) if sigma > 0 else None)
