@@ -148,7 +148,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--vehicle", default="default", help="the vehicle the autopilot believes it flies")
     p.add_argument("--rate", type=int, default=400, help="frame rate (Hz; ArduCopter's loop rate)")
     p.add_argument("--alt", type=float, default=50.0, help="hover altitude (m)")
-    p.add_argument("--hover", type=float, default=30.0, help="simulated seconds before the launch (the climb to 50 m takes about 20)")
+    p.add_argument("--hover", type=float, default=30.0,
+                   help="simulated seconds before the launch (the climb to 50 m takes about 20)")
     p.add_argument("--after", type=float, default=12.0, help="simulated seconds after the launch")
     p.add_argument("--timeout", type=float, default=10.0, help="give up after this long without a reply (s)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")

@@ -435,8 +435,9 @@ class Autopilot(Commander):
     def _detect_landing(self) -> None:
         s = self.state
         v = s.vel_ned_mps
-        change = self.land_detector.update(self.now_us, -s.pos_ned_m[2], math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]),
-                                           self.cascade.last_collective_n, self.model.weight_n, s.landed)
+        speed = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        change = self.land_detector.update(self.now_us, -s.pos_ned_m[2], speed, self.cascade.last_collective_n,
+                                           self.model.weight_n, s.landed)
         if change is Change.TOUCHDOWN:
             self._liftoff = False
             self._idle_since_us = self.now_us

@@ -10,9 +10,10 @@
  * a tick at or after stop_tick_us (the GPS, the 10 Hz checks), a tick that would see a
  * touchdown or a recovery, the sensors' drawn normals running out, a physics segment reaching
  * the ground or a non-finite state (not taken: Python redoes it), a launch monitor look that
- * would end the vehicle's part of the report (taken up to the look, which Python makes), or
- * max_steps.  The battery (100 Hz) and the wind (100 Hz) are sampled by calling back into
- * Python (hooks), in the same order as the Python loop.
+ * would end the vehicle's part of the report (taken up to the look, which Python makes), a gust,
+ * the rocket's impact, or max_steps.  The battery's 100 Hz tick runs here too; the wind (100 Hz,
+ * its turbulence drawn from the simulation's generator) and the rocket (100 Hz) are stepped by
+ * calling back into Python (hooks), in the same order as the Python loop.
  *
  * Built as an optional extension (pyproject.toml): without it every tick runs in Python.
  */
@@ -52,9 +53,10 @@ typedef struct {
     double path_s, path_speed;
     double pid[N_PID], collective, desired_q[4];
     int saturated;
-    /* the launch monitor */
-    double mon[6];           /* max pitch excursion, tilt, drift, altitude loss, gain; hold start (-1: None) */
-    double bat[3], bat_at_tick[3];  /* consumed mAh, voltage, current: now, and as the last tick was given it */
+    /* the launch monitor: max pitch excursion, tilt, drift, altitude loss, gain; hold start (-1: None) */
+    double mon[6];
+    /* the battery: consumed mAh, voltage, current, now and as the last tick was given it */
+    double bat[3], bat_at_tick[3];
     long long last_battery_us;
     /* the last tick's readings and target (for the Python objects) */
     long long tick_t_us;
@@ -98,7 +100,7 @@ static double next_normal(PyObject *buf, long *i)
 
 /* The arguments that stay the same through a batch. */
 typedef struct {
-    long long period_us, dt_us, max_steps, stop_tick_us, battery_period_us;
+    long long period_us, dt_us, max_steps, stop_tick_us;
     double c[N_CONSTANTS], max_speed, batc[N_BATTERY], sens[N_SENSORS], estc[N_EST], land[N_LAND], launch[N_LAUNCH],
         guided[N_GUIDED], gains[N_GAINS], model[N_MODEL], spin_min, monc[N_MONITOR];
     PyObject *noise, *wind_hook, *rocket_hook;
@@ -333,7 +335,8 @@ static int rows_add(Rows *r, const double *v, size_t k)
    state (t, north, east, v north, v east, less the history's shift). */
 static int add_history(Rows *sens, Rows *est, const Quiet *n, const double *est_shift, int estimating)
 {
-    double t = (double)n->t_us, *x = (double *)n->truth_x;
+    double t = (double)n->t_us;
+    const double *x = n->truth_x;
     double s[7] = {t, x[0], x[1], x[2], x[3], x[4], x[5]};
     if (rows_add(sens, s, 7))
         return -1;
@@ -379,6 +382,13 @@ static int monitor_look(Quiet *q, const Fixed *f)
     return elapsed > mc[12] ? 0 : 1;
 }
 
+/* The kernel's x (13) and the rotor speeds (4) as one 17-vector (the Python side's state layout). */
+static void pack17(const double *x, const double *w, double *out)
+{
+    memcpy(out, x, 13 * sizeof(double));
+    memcpy(out + 13, w, 4 * sizeof(double));
+}
+
 static PyObject *result(const Quiet *q, int why, long long steps, long long ticks)
 {
     PyObject *out = PyTuple_New(18);
@@ -399,9 +409,8 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
     PyTuple_SET_ITEM(out, 1, Py_BuildValue("(LLLLLLLLlL)", q->t_us, q->next_control_us, q->held_us,
                                            q->next_battery_us, q->monitor_due_us, q->ap_now_us, q->rocket_due_us,
                                            q->tick_t_us, q->noise_i, q->last_battery_us));
-    double x17[17];
-    memcpy(x17, q->x, sizeof q->x);
-    memcpy(x17 + 13, q->w, sizeof q->w);
+    double x17[17], tx[17];
+    pack17(q->x, q->w, x17);
     FLOATS(2, x17, 17);
     FLOATS(3, q->throttle, 4);
     FLOATS(4, q->wind, 3);
@@ -409,9 +418,7 @@ static PyObject *result(const Quiet *q, int why, long long steps, long long tick
     double extra[7] = {q->omega[0], q->omega[1], q->omega[2], q->accel_ned[0], q->accel_ned[1], q->accel_ned[2],
                        q->baro_innov};
     FLOATS(6, extra, 7);
-    double tx[17];
-    memcpy(tx, q->truth_x, sizeof q->truth_x);
-    memcpy(tx + 13, q->truth_w, sizeof q->truth_w);
+    pack17(q->truth_x, q->truth_w, tx);
     FLOATS(7, tx, 17);
     FLOATS(8, q->imu, 6);
     FLOATS(9, q->mag, 3);
@@ -614,7 +621,7 @@ static PyObject *run(Quiet q, Fixed *fp, Rows *sens, Rows *est)
             }
             long long due = n.next_control_us;
             while (due <= n.t_us)
-                due += f.monc[14] > 0 ? (long long)f.monc[14] : f.period_us;
+                due += (long long)f.monc[14];
             n.monitor_due_us = due;
             q = n;
         }

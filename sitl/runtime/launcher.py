@@ -66,19 +66,21 @@ class Launcher:
         """Forget the trigger's last state (a scenario reset)."""
         self._armed_trigger = False
 
+    def _on(self, servo_us: list[int], relays: list[bool]) -> bool:
+        """The launcher's servo output or relay is on now."""
+        ch, pwm, relay = self._wiring
+        return (0 < ch <= len(servo_us) and servo_us[ch - 1] >= pwm) or (0 <= relay < len(relays) and relays[relay])
+
     def triggered(self, servo_us: list[int], relays: list[bool]) -> bool:
         """True once each time the launcher's servo output or relay turns on (a rising edge)."""
-        ch, pwm, relay = self._wiring
-        on = (0 < ch <= len(servo_us) and servo_us[ch - 1] >= pwm) or (0 <= relay < len(relays) and relays[relay])
+        on = self._on(servo_us, relays)
         fire = on and not self._armed_trigger
         self._armed_trigger = on
         return fire
 
     def quiet(self, servo_us: list[int], relays: list[bool]) -> bool:
         """True when :meth:`triggered` would return False and change nothing (the output is as it was)."""
-        ch, pwm, relay = self._wiring
-        on = (0 < ch <= len(servo_us) and servo_us[ch - 1] >= pwm) or (0 <= relay < len(relays) and relays[relay])
-        return on == self._armed_trigger
+        return self._on(servo_us, relays) == self._armed_trigger
 
     @property
     def velocity_mps(self) -> float:

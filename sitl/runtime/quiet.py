@@ -6,10 +6,11 @@ the hold after a recovery.  For such a vehicle, :func:`fly` hands the whole of
 :meth:`Simulation.step`'s loop to ``_quiet.c``: the sensors (IMU, compass,
 barometer), the estimator's prediction and baro correction, the land detector,
 the launch recovery check, GUIDED's hold or line, the control cascade, the
-physics steps between the ticks and the launch monitor's looks.  The battery and
-the wind are sampled at their 100 Hz by calling back into Python, in the loop's
-order.  The C loop stops wherever Python must look (a GPS solution, the 10 Hz
-checks, a touchdown, a recovery, the end of the drawn normals, the ground), and
+physics steps between the ticks, the battery and the launch monitor's looks.  The
+wind (its turbulence draws from the simulation's generator) and a rocket in flight
+are stepped at their 100 Hz by calling back into Python, in the loop's order.  The
+C loop stops wherever Python must look (a GPS solution, the 10 Hz checks, a
+touchdown, a recovery, the end of the drawn normals, the ground, a gust), and
 everything is written back as it was at that moment, so the Python loop carries
 on exactly where the C loop stopped.
 
@@ -128,7 +129,8 @@ def why_not(sim: Any) -> str | None:
     world = sim.world
     if world.faulty or world.pushing or (not world.calm and world.wind_held_until_us() is None):
         return "a fault, a push or a gust"
-    if ((sim._hold_throttle is not None and t < sim._hold_end_us) or (sim._recoil is not None and t < sim._recoil_end_us)
+    if ((sim._hold_throttle is not None and t < sim._hold_end_us)
+            or (sim._recoil is not None and t < sim._recoil_end_us)
             or sim._tube_exit_us is not None or sim._push is not None):
         return "a launch under way"
     rocket = sim.rocket
@@ -167,8 +169,8 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     held = NONE if world.calm else world.wind_held_until_us()
     monitor = sim.launch_monitor
     rocket = sim.rocket
-    rocket_due = (sim._rocket_t_us + launch_report.ROCKET_PERIOD_US if rocket is not None and rocket.in_flight and sim.fly_rocket_in_step
-                  else NONE)
+    flying_rocket = rocket is not None and rocket.in_flight and sim.fly_rocket_in_step
+    rocket_due = sim._rocket_t_us + launch_report.ROCKET_PERIOD_US if flying_rocket else NONE
     times = (sim.t_us, sim._next_control_us, sim.control_period_us, sim.dt_us, max_steps,
              _stop_tick_us(sim, estimating), held, sim._next_battery_us, sim._monitor_due_us, ap.now_us,
              rocket_due, sensors._buf_i)
@@ -220,6 +222,7 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     else:
         monc = (0.0,) * 15
         mon = (0.0,) * 6
+
     def wind_hook(t_us: int, alt_m: float, air_mps: float) -> tuple[float, float, float, int]:
         w = world.update(t_us, alt_m, air_mps)
         h = world.wind_held_until_us()
@@ -229,9 +232,10 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
         rocket = sim._fly_rocket_to(t_us)
         return t_us + launch_report.ROCKET_PERIOD_US if rocket.in_flight else NONE
 
-    out, sens_rows, est_rows = quiet_ticks(times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps,
-                      battery_c, sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
-                      cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, rocket_hook))
+    out, sens_rows, est_rows = quiet_ticks(
+        times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps, battery_c,
+        sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
+        cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, rocket_hook))
     why, steps, ticks = out[0]
     if ticks == 0 and steps == 0:
         if why in _AT_TICK:
@@ -254,14 +258,12 @@ def _unstamp(v: float) -> int | None:
     return None if v < 0.0 else int(v)
 
 
-
-
-
 def _write_back(sim: Any, out: tuple, estimating: bool, sens_rows: bytes, est_rows: bytes) -> None:
-    """Put the C loop's state where the Python loop keeps it (as if Python had run those ticks)."""
+    """Put the C loop's state where the Python loop keeps it (as if Python had run those ticks; the
+    first thing a batch does is a tick, so every batch written back has made one)."""
     ap = sim.autopilot
     assert ap is not None
-    (_, _, ticks), tm = out[0], out[1]
+    tm = out[1]
     t_us, next_control, _held, next_battery, monitor_due, ap_now, _rocket_due, tick_t, noise_i, last_battery = tm
     x = out[2]
     sim.t_us = t_us
@@ -270,8 +272,6 @@ def _write_back(sim: Any, out: tuple, estimating: bool, sens_rows: bytes, est_ro
     sim.state = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
                              (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
     sim.throttle = out[3]
-    if ticks == 0:
-        return
     sim.battery = BatteryState(*out[16])
     sim._last_battery_us, sim._next_battery_us = last_battery, next_battery
     sensors = sim.sensors

@@ -367,23 +367,21 @@ class Simulation:
         if self.t_us >= self._next_battery_us:
             self._battery_tick()
 
-    def _battery_tick(self, t_us: int | None = None, rotor_radps: tuple[float, ...] | None = None) -> int:
-        """The battery at 100 Hz is plenty: its time constants are minutes.  ``t_us`` and
-        ``rotor_radps`` default to now (a batch of quiet ticks passes its own); returns when the next is due."""
-        t_us = self.t_us if t_us is None else t_us
-        rotor = self.state.rotor_radps if rotor_radps is None else rotor_radps
-        dt_s = (t_us - self._last_battery_us) * 1e-6
-        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, rotor)
+    def _battery_tick(self) -> None:
+        """The battery at :attr:`battery_period_us` (its time constants are minutes)."""
+        dt_s = (self.t_us - self._last_battery_us) * 1e-6
+        power = rotor_shaft_power_w(self.vehicle.rotor.torque_coeff_nm_per_radps2, self.state.rotor_radps)
         self.battery = battery_update(self.vehicle.battery, self.battery, power, dt_s, self.world.battery_scale)
-        self._last_battery_us = t_us
-        self._next_battery_us = t_us + BATTERY_PERIOD_US
-        return self._next_battery_us
+        self._last_battery_us = self.t_us
+        self._next_battery_us = self.t_us + self.battery_period_us
 
     def step(self, n: int = 1, until: Callable[[], bool] | None = None) -> bool:
         """Advance ``n`` physics steps; False (and no motion) once the run has diverged.
 
         ``until``, if given, is asked after every step or batch of steps: the call
-        returns (True) as soon as it answers True, on the step that made it so.
+        returns (True) as soon as it answers True.  A quiet batch in C (below) is one
+        batch of up to 100 ms; it ends on the step where the launch monitor's vehicle part
+        becomes final (``launch_monitor.vehicle_done``), so that predicate stops on its very step.
 
         Between the events that need a look after every step (a control tick, a
         recoil or push, a fault, a wind sample or a gust, the ground, the tube's exit,

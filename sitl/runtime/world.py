@@ -32,6 +32,7 @@ from sitl.core.params import INT8, ParamDef, ParamStore
 from sitl.physics import wind as wind_model
 from sitl.physics.model import ExternalWrench
 from sitl.physics.params import VehicleParams
+from sitl.physics.rocket import wind_at
 
 #: Turbulence is advanced this often (its correlation times are seconds).
 TURBULENCE_PERIOD_US = 10_000
@@ -154,9 +155,7 @@ class World:
             return self.wind_ned_mps
         self._next_wind_us = t_us + TURBULENCE_PERIOD_US
         p = self.params
-        base = self.vehicle.aero.wind_ned_mps
-        scale = wind_model.profile_scale(self._profile[0], altitude_m, self._profile[1], self._profile[2])
-        w = (base[0] + scale * self._steady[0], base[1] + scale * self._steady[1], base[2] + scale * self._steady[2])
+        w = self.steady_wind(altitude_m)
         if self._turb_sigma > 0.0:
             if t_us >= self._next_turb_us:
                 self._next_turb_us = t_us + TURBULENCE_PERIOD_US
@@ -195,10 +194,7 @@ class World:
     def steady_wind(self, altitude_m: float) -> Vec3:
         """The steady wind (no turbulence or gust; NED, m/s) at a height: what carries the rocket,
         which flies too far and too fast for the vehicle's turbulence to apply to it."""
-        base = self.vehicle.aero.wind_ned_mps
-        scale = wind_model.profile_scale(self._profile[0], altitude_m, self._profile[1], self._profile[2])
-        s = self._steady
-        return (base[0] + scale * s[0], base[1] + scale * s[1], base[2] + scale * s[2])
+        return wind_at(self.wind_profile(), altitude_m)
 
     def throttles(self, throttle: tuple[float, ...]) -> tuple[float, ...]:
         """The motors' throttles after SIM_ENGINE_FAIL / SIM_ENGINE_MUL (see :attr:`faulty`)."""
