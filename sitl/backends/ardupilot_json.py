@@ -30,7 +30,6 @@ the launcher's recoil model).
 
 from __future__ import annotations
 
-import json
 import logging
 import math
 import select
@@ -83,11 +82,12 @@ def parse_servo_packet(data: bytes) -> ServoPacket | str:
 
 def motor_throttles(pwm_us: tuple[int, ...]) -> tuple[float, float, float, float]:
     """SERVO1-4 (ArduCopter's motors 1-4) → our four rotor throttles (0..1); 0 µs (unset) is off."""
-    out = [0.0, 0.0, 0.0, 0.0]
-    for n in range(4):
-        pwm = pwm_us[n] if n < len(pwm_us) else 0
-        out[ARDUCOPTER_TO_ROTOR[n]] = min(max(pwm_to_throttle(pwm), 0.0), 1.0)
-    return (out[0], out[1], out[2], out[3])
+    pwm = tuple(pwm_us[:4]) + (0,) * max(0, 4 - len(pwm_us))
+    return tuple(min(max(pwm_to_throttle(pwm[m]), 0.0), 1.0) for m in _MOTOR_OF_ROTOR)  # type: ignore[return-value]
+
+
+#: for each of our rotors, the ArduCopter motor (SERVO, 0-based) that drives it
+_MOTOR_OF_ROTOR = tuple(ARDUCOPTER_TO_ROTOR.index(r) for r in range(4))
 
 
 class JsonBackend:
@@ -100,10 +100,11 @@ class JsonBackend:
         self.frame_count: int | None = None
         self.t_frame_s = 0.0
         # Frame time as start + k / rate while the rate holds: exact, no sum of rounded periods.
-        self._rate = 0.0
+        self._rate = self._rate_in = 0.0
         self._rate_t0 = 0.0
         self._rate_k = 0
         self._reply = b""
+        self._half_dt_us = sim.dt_us // 2
         # The simulation's clock when frame time was 0 (a reset restarts frame time, not the physics clock).
         self._base_us = sim.t_us
         self.frames = self.resends = self.dropped = 0
@@ -113,58 +114,79 @@ class JsonBackend:
         self.sim.reset(scenario)
         self._base_us = self.sim.t_us
         self.t_frame_s = 0.0
-        self._rate = 0.0
+        self._rate = self._rate_in = 0.0
 
     def handle(self, data: bytes) -> bytes | None:
-        """The reply to one datagram (None: not a servo packet; it is dropped)."""
-        pkt = parse_servo_packet(data)
-        if isinstance(pkt, str):
+        """The reply to one datagram (None: not a servo packet; it is dropped).
+
+        This runs once a frame, up to tens of thousands of times a wall second in lockstep
+        with ArduPilot, so it is written for the interpreter: one unpack, no per-frame objects
+        beyond the throttle tuple and the reply.
+        """
+        n_bytes = len(data)
+        if n_bytes == PACKET_16.size or n_bytes == PACKET_32.size:
+            fields = (PACKET_16 if n_bytes == PACKET_16.size else PACKET_32).unpack(data)
+            ok = fields[0] == (MAGIC_16 if n_bytes == PACKET_16.size else MAGIC_32)
+        else:
+            ok = False
+        if not ok:
             self.dropped += 1
-            log.debug("dropped: %s", pkt)
+            log.debug("dropped: %s", parse_servo_packet(data))
             return None
-        if pkt.frame_count == self.frame_count:
+        frame_count = fields[2]
+        if frame_count == self.frame_count:
             self.resends += 1
             return self._reply
-        if self.frame_count is not None and pkt.frame_count < self.frame_count:
-            log.info("ArduPilot restarted (frame %d after %d)", pkt.frame_count, self.frame_count)
-        self.frame_count = pkt.frame_count
+        if self.frame_count is not None and frame_count < self.frame_count:
+            log.info("ArduPilot restarted (frame %d after %d)", frame_count, self.frame_count)
+        self.frame_count = frame_count
         self.frames += 1
-        rate = min(max(float(pkt.frame_rate_hz), FRAME_RATE_RANGE_HZ[0]), FRAME_RATE_RANGE_HZ[1])
-        if rate != self._rate:
-            self._rate, self._rate_t0, self._rate_k = rate, self.t_frame_s, 0
+        rate = float(fields[1])
+        if rate != self._rate_in:
+            self._set_rate(rate)
         self._rate_k += 1
-        self.t_frame_s = self._rate_t0 + self._rate_k / rate
+        self.t_frame_s = self._rate_t0 + self._rate_k / self._rate
         sim = self.sim
-        throttle = motor_throttles(pkt.pwm_us)
-        sim.set_throttle(throttle)
-        sim.armed = any(t > 0.0 for t in throttle)  # ArduPilot arms by spinning the motors
-        if sim.launcher.triggered(list(pkt.pwm_us), []):
-            sim.fire_launcher(f"SERVO{sim.launcher.params.get_int('LNCH_SERVO_CH')}")
-        target_us = self._base_us + int(round(self.t_frame_s * 1e6))
-        n = (target_us - sim.t_us + sim.dt_us // 2) // sim.dt_us
+        throttle = motor_throttles(fields[3:7])
+        sim.throttle = throttle
+        sim.armed = throttle != _STOPPED  # ArduPilot arms by spinning the motors
+        launcher = sim.launcher
+        if launcher.triggered(fields[3:], []):
+            sim.fire_launcher(f"SERVO{launcher.params.get_int('LNCH_SERVO_CH')}")
+        n = (self._base_us + int(round(self.t_frame_s * 1e6)) - sim.t_us + self._half_dt_us) // sim.dt_us
         if n > 0:
             sim.step(n)
-        self._reply = self.state_json()
-        return self._reply
+        self._reply = reply = self.state_json()
+        return reply
+
+    def _set_rate(self, rate_in: float) -> None:
+        """A new frame rate from ArduPilot: frame time restarts its k/rate count from here."""
+        self._rate_in = rate_in
+        self._rate = min(max(rate_in, FRAME_RATE_RANGE_HZ[0]), FRAME_RATE_RANGE_HZ[1])
+        self._rate_t0, self._rate_k = self.t_frame_s, 0
 
     def state_json(self) -> bytes:
         """The JSON state ArduPilot reads (see the module docstring)."""
         sim = self.sim
         s = sim.state
         b = sim.battery
-        doc: dict[str, Any] = {
-            "timestamp": self.t_frame_s,
-            "imu": {"gyro": list(s.omega_frd_radps), "accel_body": list(sim.specific_force_frd())},
-            "position": list(s.pos_ned_m),
-            "velocity": list(s.vel_ned_mps),
-            "quaternion": list(s.q_wxyz),
-            "velocity_wind": list(sim.world.wind_ned_mps),
-            "battery": {"voltage": b.voltage_v, "current": b.current_a},
-        }
-        # ArduPilot's parser is strstr-based, not JSON: it finds a key's first occurrence (so
-        # "velocity" must come before "velocity_wind") and skips the key plus two characters
-        # (three in older releases: '": '), so keep json's default ", " and ": " separators.
-        return ("\n" + json.dumps(doc) + "\n").encode()
+        values = (self.t_frame_s, *s.omega_frd_radps, *sim.specific_force_frd(), *s.pos_ned_m,
+                  *s.vel_ned_mps, *s.q_wxyz, *sim.world.wind_ned_mps, b.voltage_v, b.current_a)
+        return (_REPLY % values).encode()
+
+
+# ArduPilot's parser (SIM_JSON.cpp parse_sensors) is strstr-based, not JSON: it finds a key's
+# first occurrence (so "velocity" must come before "velocity_wind"), skips the key and two
+# characters ('":') and then sscanf()s "[%f, %f, %f]", whose literal '[' does not skip white
+# space.  So the JSON must be compact: '"gyro":[' parses, '"gyro": [' does not ("Failed to parse
+# Vector3f for imu/gyro", measured against ArduCopter 4.7.0-dev).  It reads the timestamp and the
+# position as doubles (17 significant digits: exact) and the rest as floats (9: exact for a
+# float, and three times faster to write than repr).  A non-finite state never gets here (the
+# simulation stops first), so no NaN reaches ArduPilot.
+_REPLY = ('\n{"timestamp":%.17g,"imu":{"gyro":[%.9g,%.9g,%.9g],"accel_body":[%.9g,%.9g,%.9g]},'
+          '"position":[%.17g,%.17g,%.17g],"velocity":[%.9g,%.9g,%.9g],"quaternion":[%.9g,%.9g,%.9g,%.9g],'
+          '"velocity_wind":[%.9g,%.9g,%.9g],"battery":{"voltage":%.9g,"current":%.9g}}\n')
+_STOPPED = (0.0, 0.0, 0.0, 0.0)
 
 
 def serve(backend: JsonBackend, host: str, port: int, stop: Callable[[], bool],

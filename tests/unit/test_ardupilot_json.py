@@ -44,6 +44,11 @@ def reply_doc(reply: bytes) -> dict:
     return json.loads(reply.strip())
 
 
+def f32(values) -> list[float]:
+    """What ArduPilot's sscanf("%f") keeps of each value: a float (its vectors are Vector3f)."""
+    return [struct.unpack("<f", struct.pack("<f", v))[0] for v in values]
+
+
 def backend(vehicle, scenario: str = "hover50", **kw) -> JsonBackend:
     return JsonBackend(Simulation(vehicle, scenario=scenario, autopilot=False, seed=1, **kw))
 
@@ -175,11 +180,12 @@ def test_replies_match_the_simulation_and_timestamps_advance_by_exactly_one_peri
             assert abs(b.sim.t_s - doc["timestamp"]) <= 0.0005 + 1e-9
     s = b.sim.state
     assert doc["position"] == list(s.pos_ned_m)
-    assert doc["velocity"] == list(s.vel_ned_mps)
-    assert doc["quaternion"] == list(s.q_wxyz)
-    assert doc["imu"]["gyro"] == list(s.omega_frd_radps)
-    assert doc["imu"]["accel_body"] == pytest.approx(list(b.sim.specific_force_frd()), abs=1e-12)
-    assert math.fsum(q * q for q in doc["quaternion"]) == pytest.approx(1.0, abs=1e-9)
+    # The float fields carry 9 digits: ArduPilot's float of the text is the float of the value.
+    assert f32(doc["velocity"]) == f32(s.vel_ned_mps)
+    assert f32(doc["quaternion"]) == f32(s.q_wxyz)
+    assert f32(doc["imu"]["gyro"]) == f32(s.omega_frd_radps)
+    assert f32(doc["imu"]["accel_body"]) == f32(b.sim.specific_force_frd())
+    assert math.fsum(q * q for q in doc["quaternion"]) == pytest.approx(1.0, abs=1e-7)   # a float's unit
     assert b.frames == 720 and b.resends == 0
 
 
@@ -252,8 +258,8 @@ def test_specific_force_in_the_reply_is_rotated_into_the_body(default_vehicle):
     b = JsonBackend(Simulation(default_vehicle, autopilot=False, seed=1,
                                initial_state=VehicleState(q_wxyz=q, landed=True)))
     doc = reply_doc(b.handle(servo16(1)))
-    assert doc["imu"]["accel_body"] == pytest.approx(list(ned_to_body(q, (0.0, 0.0, -G))), abs=1e-9)
-    assert doc["imu"]["accel_body"][1] == pytest.approx(-G * math.sin(math.radians(30)), abs=1e-9)
+    assert f32(doc["imu"]["accel_body"]) == f32(ned_to_body(q, (0.0, 0.0, -G)))
+    assert doc["imu"]["accel_body"][1] == pytest.approx(-G * math.sin(math.radians(30)), abs=1e-6)
 
 
 def test_at_arducopters_1200_hz_each_frame_is_one_physics_step(default_vehicle):
@@ -289,8 +295,12 @@ def test_the_servo_ignites_a_rocket_motor_and_the_channel_is_a_parameter():
     assert r is not None and math.hypot(*r.vel_ned_mps) > 18.0
 
 
-# SIM_JSON.cpp's parser, as it is: strstr for the section, then for the key after it, skip the
-# key and 2 characters (3 in older releases, which then sscanf "[%f, %f, %f]"), atof the value.
+# SIM_JSON.cpp's parser, as it is in the ArduCopter 4.7.0-dev CI runs (commit 2598e9d4,
+# parse_sensors): strstr for the section, then for the key after it, skip the key and 2
+# characters ('":'), then atof a number or sscanf "[%f, %f, %f]", whose literal '[' must be the
+# very next character (a space there fails the vector: what the spaced JSON of old did).
+# ArduPilot 4.7 reads neither velocity_wind nor battery; newer parsers do, so they are sent and
+# checked too.  The real binary is the judge: tests/e2e/test_arducopter_real.py.
 SIM_JSON_KEYS = [("", "timestamp", 1), ("imu", "gyro", 3), ("imu", "accel_body", 3), ("", "position", 3),
                  ("", "quaternion", 4), ("", "velocity", 3), ("", "velocity_wind", 3),
                  ("battery", "voltage", 1), ("battery", "current", 1)]
@@ -302,36 +312,32 @@ def _atof(text: str) -> float:
     return float(m.group(0)) if m else 0.0
 
 
-def sim_json_parse(line: str, skip: int) -> dict:
+def sim_json_parse(line: str) -> dict:
     out = {}
     for section, key, n in SIM_JSON_KEYS:
         p = line.find(section)
         assert p >= 0, section
         p = line.find(key, p + len(section) + 1 if section else p)
         assert p >= 0, key
-        p += len(key) + skip
+        p += len(key) + 2
         if n == 1:
             out[key] = _atof(line[p:])
-        elif skip == 3:   # sscanf(p, "[%f, %f, %f]"): the bracket must be right there
+        else:   # sscanf(p, "[%f, %f, %f]"): the bracket must be right there
             assert line[p] == "[", (key, line[p:p + 10])
             out[key] = [_atof(x) for x in line[p + 1:line.index("]", p)].split(",")]
-        else:             # parse_array: skip to each number, atof, expect commas
-            body = line[p:line.index("]", p)]
-            out[key] = [_atof(x.lstrip(" [")) for x in body.split(",")]
-        if n > 1:
             assert len(out[key]) == n, key
     return out
 
 
-@pytest.mark.parametrize("skip", [2, 3])
-def test_arducopters_own_parser_reads_every_field(default_vehicle, skip):
+def test_arducopters_own_parser_reads_every_field(default_vehicle):
     b = backend(default_vehicle)
     pwm = list(hover_pwm(b.sim))
     pwm[2] += 60
     for k in range(1, 1501):   # 1.5 s: timestamps >= 1 (a skipped digit would show), every field moving
         reply = b.handle(servo16(k, pwm))
     line = reply.decode().split("\n")[1]
-    got = sim_json_parse(line, skip)
+    got = sim_json_parse(line)
+    assert ": " not in line and ", " not in line   # compact
     doc = reply_doc(reply)
     assert got["timestamp"] == doc["timestamp"] == pytest.approx(1.5)
     assert got["gyro"] == pytest.approx(doc["imu"]["gyro"], rel=1e-12)
