@@ -53,7 +53,9 @@ def test_wall_clock_is_read_in_one_module():
     allowed = {Path("runtime/clock.py"), Path("mavlink/client.py"), Path("analysis/link_study.py"),
                Path("analysis/mission_runner.py"), Path("analysis/telemetry_logger.py"),
                Path("analysis/sweep.py"), Path("analysis/soak.py"),
-               Path("study/engine.py")}  # a study times itself for its runs_per_s
+               Path("study/engine.py"),  # a study times itself for its runs_per_s
+               # the scripted flight against a real ArduCopter, and starting its processes
+               Path("analysis/guided_launch.py"), Path("backends/arducopter.py")}
     assert set(readers) <= allowed, sorted(set(readers) - allowed)
 
 
