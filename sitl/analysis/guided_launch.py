@@ -121,13 +121,17 @@ class GuidedLaunchFlight:
         self._ned = (math.nan, math.nan, math.nan)
         self._alt = math.nan
         self._samples: list[_Sample] | None = None
+        #: the launch report's last values, where it comes on this link (our own autopilot's)
+        self.report: dict[str, float] = {}
         client.on_message = self._seen
 
     # -- what arrives -------------------------------------------------------------------------
     def _seen(self, m: Any) -> None:
+        kind = m.get_type()
+        if kind == "NAMED_VALUE_FLOAT" and m.name.startswith("LR_"):
+            self.report[m.name] = m.value   # the launch report, from the rocket's system on this link
         if m.get_srcSystem() != self.client.target_system:
             return
-        kind = m.get_type()
         stamp = getattr(m, "time_boot_ms", None)
         if stamp is not None and kind != "NAMED_VALUE_FLOAT":
             self.t_s = max(self.t_s, stamp * 1e-3)
@@ -187,10 +191,10 @@ class GuidedLaunchFlight:
         mav = self.client.conn.mav
         mav.request_data_stream_send(self.client.target_system, self.client.target_component,
                                      MAV.MAV_DATA_STREAM_ALL, 10, 1)
-        for name in FAST_MESSAGES + ("HEARTBEAT",):
+        for name in FAST_MESSAGES:
             msg_id = getattr(MAV, f"MAVLINK_MSG_ID_{name}")
-            rate = 1.0 if name == "HEARTBEAT" else FAST_RATE_HZ
-            self._command(f"SET_MESSAGE_INTERVAL {name}", MAV.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id, 1e6 / rate)
+            self._command(f"SET_MESSAGE_INTERVAL {name}", MAV.MAV_CMD_SET_MESSAGE_INTERVAL, msg_id,
+                          1e6 / FAST_RATE_HZ)
 
     def arm_when_ready(self) -> None:
         """GUIDED and arm, retried each second until the vehicle's own checks let it."""
@@ -199,7 +203,9 @@ class GuidedLaunchFlight:
             self._command("GUIDED", MAV.MAV_CMD_DO_SET_MODE, MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED, 4)
             result = self._command("arm", MAV.MAV_CMD_COMPONENT_ARM_DISARM, 1, 0)
             if result == MAV.MAV_RESULT_ACCEPTED:
-                self._wait("the armed heartbeat", lambda: self.armed)
+                # Armed now (the ACK says so); a heartbeat may be a wall second away, and a
+                # vehicle left on the ground disarms itself after a few simulated seconds.
+                self.armed = True
                 self.result.armed_at_s = self.t_s
                 self.say(f"armed at {self.t_s:.1f} s")
                 return

@@ -356,7 +356,7 @@ class Autopilot(Commander):
         self._idle_since_us = None
         if self.yaw.active and self.mode_id in AUTO_YAW_MODES:
             self.yaw_target = self.yaw.steer(self.yaw_target, state.pos_ned_m, dt_s,
-                                             self.params.get_si("ATC_RATE_Y_MAX"))
+                                             self.params.get_si("ATC_SLEW_YAW"))
         ctx = self._context()
         target = self.mode.update(ctx, dt_s)
         self.yaw_target = target.yaw_rad

@@ -1,7 +1,7 @@
 """Where the nose points in GUIDED and AUTO: MAV_CMD_CONDITION_YAW and the region of interest.
 
 ArduCopter's "auto yaw": CONDITION_YAW turns to a heading (absolute, or
-relative to the current one) at a rate (0: ``ATC_RATE_Y_MAX``) in a direction
+relative to the current one) at a rate (0: ``ATC_SLEW_YAW``, as ArduCopter) in a direction
 (-1 counter-clockwise, 1 clockwise, 0 the shorter way); DO_SET_ROI_LOCATION
 keeps the nose on a point until DO_SET_ROI_NONE.  Both act in GUIDED and AUTO
 (the modes that steer the heading themselves) and are forgotten when the mode

@@ -227,3 +227,30 @@ def serve(backend: JsonBackend, host: str, port: int, stop: Callable[[], bool],
 def wall_rate(frames: int, wall_s: float) -> float:
     """Frames per wall second (for the run's summary)."""
     return frames / wall_s if wall_s > 0 and math.isfinite(wall_s) else 0.0
+
+
+def serve_null(host: str, port: int, stop: Callable[[], bool]) -> int:
+    """A JSON "physics" that does nothing: a vehicle at rest at home, answering every frame.
+
+    What ArduPilot's lockstep costs by itself, with no physics behind it (``tools/bench.py``
+    measures ArduCopter on it beside ArduCopter on ours).  Returns the frames answered.
+    """
+    frames, last, t = 0, None, 0.0
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.bind((host, port))
+        sock.settimeout(0.2)
+        while not stop():
+            try:
+                data, addr = sock.recvfrom(2048)
+            except (socket.timeout, ConnectionRefusedError):
+                continue
+            pkt = parse_servo_packet(data)
+            if isinstance(pkt, str):
+                continue
+            if pkt.frame_count != last:
+                last = pkt.frame_count
+                frames += 1
+                t += 1.0 / min(max(float(pkt.frame_rate_hz), FRAME_RATE_RANGE_HZ[0]), FRAME_RATE_RANGE_HZ[1])
+            sock.sendto((_REPLY % (t, 0.0, 0.0, 0.0, 0.0, 0.0, -9.80665, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+                                   1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 25.2, 0.0)).encode(), addr)
+    return frames

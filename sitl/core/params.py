@@ -32,6 +32,7 @@ _TO_SI: dict[str, Callable[[float], float]] = {
     "cm/s/s": lambda x: x / 100.0,
     "ms": lambda x: x / 1000.0,
     "cdeg": lambda x: math.radians(x / 100.0),
+    "cdeg/s": lambda x: math.radians(x / 100.0),
     "deg": math.radians,
     "deg/s": math.radians,
 }

@@ -19,7 +19,8 @@ class Harness:
     """One vehicle, ``n_links`` memory links; ``send`` injects, ``take`` collects what went out."""
 
     def __init__(self, scenario: str = "ground", n_links: int = 1, trusted: tuple[int, ...] = ()) -> None:
-        self.sim = Simulation(load_vehicle("default").vehicle, scenario=scenario)
+        cfg = load_vehicle("default")
+        self.sim = Simulation(cfg.vehicle, scenario=scenario, param_overrides=cfg.param_overrides)
         self.clock = ManualClock()
         self.transports = [MemoryTransport(name=f"mem{i}", remote=("127.0.0.1", 50000 + i)) for i in range(n_links)]
         self.links = [Link(t, 1, index=i, trusted=i in trusted) for i, t in enumerate(self.transports)]

@@ -55,7 +55,8 @@ def test_wall_clock_is_read_in_one_module():
                Path("analysis/sweep.py"), Path("analysis/soak.py"),
                Path("study/engine.py"),  # a study times itself for its runs_per_s
                # the scripted flight against a real ArduCopter, and starting its processes
-               Path("analysis/guided_launch.py"), Path("backends/arducopter.py")}
+               Path("analysis/guided_launch.py"), Path("backends/arducopter.py"),
+               Path("analysis/arducopter_speed.py")}
     assert set(readers) <= allowed, sorted(set(readers) - allowed)
 
 

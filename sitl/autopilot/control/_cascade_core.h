@@ -12,7 +12,7 @@
 #define N_STATE 13
 #define N_GAINS 42
 #define N_PID 24
-#define N_MODEL 28
+#define N_MODEL 31
 #define H_POS 0
 #define H_VEL 1
 #define H_ANGLE 2
@@ -54,8 +54,9 @@ static double pid_update(double *s, const double *g, double d_alpha_hz, double e
     return kp * error + s[0] + kd * d;
 }
 
-/* position.py: PositionController.velocity_target then update; returns the acceleration. */
-static void position_update(const double *t, const double *x, const double *g, double *pid, double d_alpha,
+/* position.py: PositionController.velocity_target then update; returns the acceleration (the velocity
+   PIDs' D filter is g[15]). */
+static void position_update(const double *t, const double *x, const double *g, double *pid,
                             double dt, int freeze_xy, int freeze_z, double *accel)
 {
     double pos_xy_p = g[0], pos_z_p = g[1], accel_xy = g[2], accel_z = g[3];
@@ -85,9 +86,9 @@ static void position_update(const double *t, const double *x, const double *g, d
     else
         vd = t[7];
     vd = dmax(-up, dmin(dn, vd));
-    accel[0] = pid_update(pid + 0, g + 18, d_alpha, vn - x[3], dt, freeze_xy);
-    accel[1] = pid_update(pid + 4, g + 22, d_alpha, ve - x[4], dt, freeze_xy);
-    accel[2] = pid_update(pid + 8, g + 26, d_alpha, vd - x[5], dt, freeze_z);
+    accel[0] = pid_update(pid + 0, g + 18, g[15], vn - x[3], dt, freeze_xy);
+    accel[1] = pid_update(pid + 4, g + 22, g[15], ve - x[4], dt, freeze_xy);
+    accel[2] = pid_update(pid + 8, g + 26, g[15], vd - x[5], dt, freeze_z);
 }
 
 /* attitude.py: _quat_from_axes */
@@ -224,12 +225,12 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
             collective = t[10] * (mass * grav) / tilt_cos;
         } else {
             double acc[3];
-            position_update(t, x, g, pid, d_alpha, dt, 1, frozen, acc);
+            position_update(t, x, g, pid, dt, 1, frozen, acc);
             collective = mass * (grav - acc[2]) / tilt_cos;
         }
     } else {
         double acc[3], f[3];
-        position_update(t, x, g, pid, d_alpha, dt, frozen, frozen, acc);
+        position_update(t, x, g, pid, dt, frozen, frozen, acc);
         attitude_from_accel(acc, t[11], grav, angle_max, q_des, f);
         double w = x[6], qx = x[7], qy = x[8], qz = x[9];
         double zb0 = 2 * (qx * qz + w * qy), zb1 = 2 * (qy * qz - w * qx), zb2 = 1 - 2 * (qx * qx + qy * qy);
@@ -253,7 +254,7 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
     /* attitude.py: torque = I alpha + w x I w */
     double alpha[3];
     for (int i = 0; i < 3; i++)
-        alpha[i] = pid_update(pid + 12 + 4 * i, g + 30 + 4 * i, d_alpha, rates[i] - x[10 + i], dt, frozen);
+        alpha[i] = pid_update(pid + 12 + 4 * i, g + 30 + 4 * i, d_alpha, rates[i] - x[10 + i], dt, frozen) * m[28 + i];
     const double *I = m + 2;
     double p = x[10], q = x[11], r = x[12];
     double hx = I[0] * p + I[1] * q + I[2] * r, hy = I[3] * p + I[4] * q + I[5] * r;

@@ -7,8 +7,8 @@ The inner half of the cascade (ArduCopter's ``AC_AttitudeControl`` + motors):
    actual thrust axis (so the mass in ``m`` is the thrust compensation);
 2. the attitude error (quaternion) times ``ATC_ANG_*_P`` is a body-rate target,
    limited to ``ATC_RATE_*_MAX``;
-3. a PID on the rate error gives an angular acceleration; torque
-   ``τ = I α + ω × I ω`` (the model-based rate loop);
+3. a PID on the rate error (``ATC_RAT_*``, ArduCopter's normalised motor output) gives,
+   through the airframe's geometry, an angular acceleration; torque ``τ = I α + ω × I ω``;
 4. the mixer solves the inverse allocation for rotor thrusts, keeping roll and
    pitch ahead of yaw ahead of collective when a motor saturates.
 """
@@ -22,23 +22,35 @@ from sitl.autopilot.control.pid import PID
 from sitl.core.frames import Quat, Vec3, quat_conjugate, quat_multiply
 from sitl.core.params import INT16, ParamDef, ParamStore
 
+# ArduCopter's names, units, defaults and meaning.  The rate loops' output is ArduCopter's
+# normalised motor output (a unit of roll output moves each motor's thrust by half the thrust of
+# a motor at full throttle); :attr:`ControlModel.rate_output_gain` turns it into an angular
+# acceleration for the model-based torque, so ATC_RAT_* values tuned on an ArduCopter act the
+# same here.  ATC_RATE_*_MAX 0 means no limit, as there.
 PARAMS = (
     ParamDef("ANGLE_MAX", 3000, 1000, 8000, "cdeg", "Maximum lean angle in all flight modes", ptype=INT16),
-    ParamDef("ATC_ANG_RLL_P", 4.0, 1.0, 12.0, "1/s", "Roll angle controller: rate target per radian of error"),
-    ParamDef("ATC_ANG_PIT_P", 4.0, 1.0, 12.0, "1/s", "Pitch angle controller: rate target per radian of error"),
-    ParamDef("ATC_ANG_YAW_P", 3.0, 0.5, 12.0, "1/s", "Yaw angle controller: rate target per radian of error"),
-    ParamDef("ATC_RATE_R_MAX", 200, 10, 1080, "deg/s", "Maximum roll rate target"),
-    ParamDef("ATC_RATE_P_MAX", 200, 10, 1080, "deg/s", "Maximum pitch rate target"),
-    ParamDef("ATC_RATE_Y_MAX", 90, 10, 1080, "deg/s", "Maximum yaw rate target"),
-    ParamDef("ATC_RATE_RP_P", 14.0, 1.0, 60.0, "1/s",
-             "Roll/pitch rate loop: angular acceleration per rad/s of rate error (model-based)"),
-    ParamDef("ATC_RATE_RP_I", 6.0, 0.0, 60.0, "1/s^2", "Roll/pitch rate loop integral gain"),
-    ParamDef("ATC_RATE_RP_D", 0.05, 0.0, 2.0, "", "Roll/pitch rate loop derivative gain"),
-    ParamDef("ATC_RATE_Y_P", 6.0, 0.5, 60.0, "1/s", "Yaw rate loop: angular acceleration per rad/s of error"),
-    ParamDef("ATC_RATE_Y_I", 1.0, 0.0, 60.0, "1/s^2", "Yaw rate loop integral gain"),
+    ParamDef("ATC_ANG_RLL_P", 4.5, 1.0, 12.0, "1/s", "Roll angle controller: rate target per radian of error"),
+    ParamDef("ATC_ANG_PIT_P", 4.5, 1.0, 12.0, "1/s", "Pitch angle controller: rate target per radian of error"),
+    ParamDef("ATC_ANG_YAW_P", 4.5, 0.5, 12.0, "1/s", "Yaw angle controller: rate target per radian of error"),
+    ParamDef("ATC_RATE_R_MAX", 0.0, 0.0, 1080.0, "deg/s", "Maximum roll rate target (0: no limit)"),
+    ParamDef("ATC_RATE_P_MAX", 0.0, 0.0, 1080.0, "deg/s", "Maximum pitch rate target (0: no limit)"),
+    ParamDef("ATC_RATE_Y_MAX", 0.0, 0.0, 1080.0, "deg/s", "Maximum yaw rate target (0: no limit)"),
+    ParamDef("ATC_SLEW_YAW", 6000.0, 500.0, 18000.0, "cdeg/s", "Yaw rate of an automatic heading change"),
+    *(d for axis, (p, i, d, p_hi, i_hi, d_hi) in (("RLL", (0.135, 0.135, 0.0036, 0.5, 2.0, 0.05)),
+                                                  ("PIT", (0.135, 0.135, 0.0036, 0.5, 2.0, 0.05)),
+                                                  ("YAW", (0.18, 0.018, 0.0, 2.5, 1.0, 0.02)))
+      for d in (
+          ParamDef(f"ATC_RAT_{axis}_P", p, 0.0, p_hi, "",
+                   f"{axis} rate loop: motor output per rad/s of rate error (ArduCopter's units)"),
+          ParamDef(f"ATC_RAT_{axis}_I", i, 0.0, i_hi, "", f"{axis} rate loop: integral gain (output per rad of error)"),
+          ParamDef(f"ATC_RAT_{axis}_D", d, 0.0, d_hi, "", f"{axis} rate loop: derivative gain (output per rad/s²)"),
+          ParamDef(f"ATC_RAT_{axis}_IMAX", 0.5, 0.0, 1.0, "", f"{axis} rate loop: largest integrator output"),
+      )),
     ParamDef("MOT_SPIN_ARM", 0.10, 0.0, 0.3, "", "Motor throttle when armed and idle on the ground"),
     ParamDef("MOT_SPIN_MIN", 0.15, 0.0, 0.4, "", "Lowest motor throttle in flight"),
 )
+#: the rate loops' parameter prefixes, body x, y, z
+RATE_AXES = ("ATC_RAT_RLL_", "ATC_RAT_PIT_", "ATC_RAT_YAW_")
 
 
 def _quat_from_axes(xb: Vec3, yb: Vec3, zb: Vec3) -> Quat:
@@ -105,14 +117,12 @@ class AttitudeController:
         p = self.params
         self.angle_max_rad = p.get_si("ANGLE_MAX")
         self.ang_p = (p.get("ATC_ANG_RLL_P"), p.get("ATC_ANG_PIT_P"), p.get("ATC_ANG_YAW_P"))
-        self.rate_max_radps = tuple(p.get_si(n) for n in ("ATC_RATE_R_MAX", "ATC_RATE_P_MAX", "ATC_RATE_Y_MAX"))
-        for i, pid in enumerate(self.rate_pid):
-            if i < 2:
-                pid.kp, pid.ki, pid.kd = p.get("ATC_RATE_RP_P"), p.get("ATC_RATE_RP_I"), p.get("ATC_RATE_RP_D")
-                pid.i_max = 20.0
-            else:
-                pid.kp, pid.ki, pid.kd = p.get("ATC_RATE_Y_P"), p.get("ATC_RATE_Y_I"), 0.0
-                pid.i_max = 5.0
+        self.rate_max_radps = tuple(p.get_si(n) or math.inf for n in ("ATC_RATE_R_MAX", "ATC_RATE_P_MAX",
+                                                                        "ATC_RATE_Y_MAX"))
+        for pid, axis in zip(self.rate_pid, RATE_AXES):
+            # Normalised motor output, as ArduCopter's; torque() scales it by the model.
+            pid.kp, pid.ki, pid.kd = p.get(axis + "P"), p.get(axis + "I"), p.get(axis + "D")
+            pid.i_max = p.get(axis + "IMAX")
 
     def reset(self) -> None:
         """Forget integrals (after an open-loop period or on the ground)."""
@@ -135,8 +145,10 @@ class AttitudeController:
 
     def torque(self, rate_target: Vec3, omega: Vec3, model: ControlModel, dt_s: float,
                freeze: bool = False) -> Vec3:
-        """Body torque (N·m) from the rate error: ``I α + ω × I ω``."""
-        alpha = [self.rate_pid[i].update(rate_target[i] - omega[i], dt_s, freeze) for i in range(3)]
+        """Body torque (N·m) from the rate error: ``I α + ω × I ω``, α the rate loops' output as an
+        angular acceleration (:attr:`ControlModel.rate_output_gain`)."""
+        b = model.rate_output_gain
+        alpha = [self.rate_pid[i].update(rate_target[i] - omega[i], dt_s, freeze) * b[i] for i in range(3)]
         (i00, i01, i02), (i10, i11, i12), (i20, i21, i22) = model.inertia_kgm2
         p, q, r = omega
         hx, hy, hz = i00 * p + i01 * q + i02 * r, i10 * p + i11 * q + i12 * r, i20 * p + i21 * q + i22 * r

@@ -63,7 +63,7 @@ class ControlCascade:
         pc, ac = self.position, self.attitude
         g = [pc.pos_xy_p, pc.pos_z_p, pc.accel_xy_mps2, pc.accel_z_mps2, pc.speed_h_mps, pc.speed_up_mps,
              pc.speed_dn_mps, ac.angle_max_rad, *ac.ang_p, *ac.rate_max_radps, ac.rate_pid[0].d_filter_hz,
-             0.0, 0.0, 0.0]
+             pc.vel_pid[0].d_filter_hz, 0.0, 0.0]
         for pid in (*pc.vel_pid, *ac.rate_pid):
             g += [pid.kp, pid.ki, pid.kd, pid.i_max]
         assert len(g) == engine.N_GAINS
@@ -74,7 +74,7 @@ class ControlCascade:
         t = self._models.get(key)
         if t is None:
             t = (model.mass_kg, model.gravity_mps2, *[v for row in model.inertia_kgm2 for v in row],
-                 model.rotor_max_thrust_n, *[v for row in model.alloc_inv for v in row])
+                 model.rotor_max_thrust_n, *[v for row in model.alloc_inv for v in row], *model.rate_output_gain)
             self._models[key] = t
         return t
 

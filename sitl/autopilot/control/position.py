@@ -22,14 +22,23 @@ from sitl.core.frames import Vec3
 from sitl.core.params import ParamDef, ParamStore
 
 POS, VEL, ANGLE = "pos", "vel", "angle"
+#: the velocity loops' derivative filter (Hz), ArduCopter's PSC_VELXY_FLTD default
+VEL_D_FILTER_HZ = 5.0
 RATE, THRUST = "rate", "thrust"
 
 PARAMS = (
+    # ArduCopter's AC_PosControl names, units and defaults (its velocity loops' D filters are
+    # 5 Hz, PSC_VELXY_FLTD's default, here fixed: :data:`VEL_D_FILTER_HZ`).  The vertical has no
+    # acceleration loop (PSC_ACCZ_*): the model-based collective gives the thrust that makes the
+    # asked acceleration, and PSC_VELZ_I (0 in ArduCopter, whose PSC_ACCZ_I integrates instead)
+    # takes up what the model misses.
     ParamDef("PSC_POSXY_P", 1.0, 0.1, 5.0, "1/s", "Horizontal position loop: speed per metre of error"),
     ParamDef("PSC_VELXY_P", 2.0, 0.1, 10.0, "1/s", "Horizontal velocity loop: acceleration per m/s of error"),
-    ParamDef("PSC_VELXY_I", 0.5, 0.0, 10.0, "1/s^2", "Horizontal velocity loop integral gain"),
+    ParamDef("PSC_VELXY_I", 1.0, 0.0, 10.0, "1/s^2", "Horizontal velocity loop integral gain"),
+    ParamDef("PSC_VELXY_D", 0.25, 0.0, 2.0, "", "Horizontal velocity loop derivative gain (s)"),
+    ParamDef("PSC_VELXY_IMAX", 1000.0, 0.0, 4500.0, "cm/s/s", "Horizontal velocity loop: largest integrator output"),
     ParamDef("PSC_POSZ_P", 1.0, 0.1, 5.0, "1/s", "Vertical position loop: climb rate per metre of error"),
-    ParamDef("PSC_VELZ_P", 4.0, 0.5, 15.0, "1/s", "Vertical velocity loop: acceleration per m/s of error"),
+    ParamDef("PSC_VELZ_P", 5.0, 0.5, 15.0, "1/s", "Vertical velocity loop: acceleration per m/s of error"),
     ParamDef("PSC_VELZ_I", 2.0, 0.0, 15.0, "1/s^2", "Vertical velocity loop integral gain"),
     ParamDef("WPNAV_ACCEL", 250, 50, 500, "cm/s/s", "Horizontal acceleration of waypoint navigation"),
     ParamDef("WPNAV_ACCEL_Z", 100, 50, 500, "cm/s/s", "Vertical acceleration of waypoint navigation"),
@@ -73,7 +82,7 @@ class PositionController:
 
     def __init__(self, params: ParamStore) -> None:
         self.params = params
-        self.vel_pid = [PID(1.0), PID(1.0), PID(1.0)]
+        self.vel_pid = [PID(1.0, d_filter_hz=VEL_D_FILTER_HZ) for _ in range(3)]
         self.reload()
         params.on_change(lambda _n, _v: self.reload())
 
@@ -82,7 +91,8 @@ class PositionController:
         p = self.params
         self.pos_xy_p, self.pos_z_p = p.get("PSC_POSXY_P"), p.get("PSC_POSZ_P")
         for pid in self.vel_pid[:2]:
-            pid.kp, pid.ki, pid.i_max = p.get("PSC_VELXY_P"), p.get("PSC_VELXY_I"), 2.0
+            pid.kp, pid.ki, pid.kd = p.get("PSC_VELXY_P"), p.get("PSC_VELXY_I"), p.get("PSC_VELXY_D")
+            pid.i_max = p.get_si("PSC_VELXY_IMAX")
         z = self.vel_pid[2]
         z.kp, z.ki, z.i_max = p.get("PSC_VELZ_P"), p.get("PSC_VELZ_I"), 4.0
         self.accel_xy_mps2 = p.get_si("WPNAV_ACCEL")

@@ -24,9 +24,11 @@ class Loiter(FlightMode):
 
     def __init__(self) -> None:
         self.hold: Vec3 = (0.0, 0.0, 0.0)
+        self._moving = False
 
     def enter(self, ctx: FlightContext) -> str | None:
         self.hold = ctx.stopping_point()
+        self._moving = False
         return None
 
     def update(self, ctx: FlightContext, dt_s: float) -> NavTarget:
@@ -42,6 +44,12 @@ class Loiter(FlightMode):
         n, e, d = self.hold
         if vn or ve:
             n, e = ctx.pos_ned_m[0], ctx.pos_ned_m[1]
+            self._moving = True
+        elif self._moving:
+            # The sticks came back to the centre: brake to the point where the vehicle can stop
+            # (as ArduCopter's AC_Loiter does), not to where it was when they let go.
+            self._moving = False
+            n, e = ctx.stopping_point()[:2]
         if vd:
             d = ctx.pos_ned_m[2]
         self.hold = (n + vn * dt_s, e + ve * dt_s, d + vd * dt_s)

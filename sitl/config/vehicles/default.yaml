@@ -62,6 +62,15 @@ battery:
   power_efficiency: 0.75          # motor x ESC, electrical to shaft
   avionics_current_a: 0.5
 
+# The autopilot's tune for this airframe, where it is not ArduCopter's default.  The same values
+# fly the real ArduCopter on this vehicle (ardupilot/rocket_quad.parm, with ArduPilot's
+# copter.parm beneath it; tests/unit/test_rocket_quad_parm.py keeps the two in step).
+params:
+  # ArduPilot's SITL quads fly yaw at 0.3 / 0.02 (copter.parm); ArduCopter's default 0.18 / 0.018
+  # turns this 0.06 kg·m² airframe 180 deg in 4.5 s instead of 3.6 s.
+  ATC_RAT_YAW_P: 0.3
+  ATC_RAT_YAW_I: 0.02
+
 environment:
   gravity_mps2: 9.81              # Table 2
   air_density_kgm3: 1.204         # Table 2: 101.325 kPa, 20 °C
