@@ -27,6 +27,14 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
 * ``bisection``: ``tools/bisect_velocity.py --spawn --function velocity``, the
   24-iteration bisection through the link, simulator start included
   (``bisection_wall_s``);
+* ``arducopter`` (when the ArduCopter SITL binary is found: ``--arducopter``, ``$ARDUCOPTER``,
+  ``../shared/ardupilot/arducopter``): ArduCopter as fast as it goes (``--speedup 1000``) for
+  the same simulated time on its own model (``ardupilot_builtin_rtf``), on our physics over
+  the JSON backend (``ardupilot_json_rtf``, and our backend's ``ardupilot_json_frames_per_s``)
+  and on a responder with no physics (``ardupilot_null_rtf``: what the lockstep protocol costs
+  by itself); best of two each, interleaved; ``ardupilot_json_vs_builtin``,
+  ``ardupilot_json_vs_null`` and ``sitl_vs_arducopter`` (our whole simulator over ArduCopter on
+  its own model);
 * ``rotorpy``: RotorPy's ``Multirotor`` + ``SE3Control`` hovering at 1 kHz for
   the same simulated time, when ``import rotorpy`` works (``pip install rotorpy``).
 
@@ -42,6 +50,7 @@ import socket
 import statistics
 import sys
 import time
+from pathlib import Path
 
 from sitl.config import load_vehicle
 from sitl.physics.model import QuadModel, VehicleState, step
@@ -244,6 +253,24 @@ def bench_bisection() -> dict[str, float]:
             "bisection_iterations": len(d["iterations"])}
 
 
+def bench_arducopter(binary, copter_parm, sim_s: float, repeats: int = 2) -> dict[str, float]:
+    """ArduCopter on its own model, on ours and on no physics (see the module docstring)."""
+    from sitl.analysis.arducopter_speed import measure
+
+    best: dict[str, float] = {"builtin": 0.0, "json": 0.0, "null": 0.0}
+    frames = 0.0
+    for _ in range(repeats):
+        for kind in best:
+            speed = measure(kind, binary, copter_parm, sim_s)
+            best[kind] = max(best[kind], speed.rtf)
+            if kind == "json" and speed.frames_per_wall_s is not None:
+                frames = max(frames, speed.frames_per_wall_s)
+    return {"ardupilot_builtin_rtf": round(best["builtin"], 2), "ardupilot_json_rtf": round(best["json"], 2),
+            "ardupilot_json_frames_per_s": round(frames), "ardupilot_null_rtf": round(best["null"], 2),
+            "ardupilot_json_vs_builtin": round(best["json"] / best["builtin"], 3),
+            "ardupilot_json_vs_null": round(best["json"] / best["null"], 3)}
+
+
 def bench_rotorpy(sim_s: float) -> dict[str, float] | None:
     """RotorPy 3.0 Multirotor + SE3Control hovering at 1 kHz, or None if absent."""
     try:
@@ -279,50 +306,87 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--acks", type=int, default=300, help="command round trips to time (default 300)")
     ap.add_argument("--realtime-seconds", type=float, default=15.0,
                     help="wall seconds each real-time CPU measurement lasts (default 15)")
+    ap.add_argument("--arducopter", type=Path, default=None,
+                    help="the ArduCopter SITL binary (default: $ARDUCOPTER, ../shared/ardupilot/arducopter, PATH)")
+    ap.add_argument("--no-arducopter", action="store_true", help="skip the ArduCopter measurements")
+    ap.add_argument("--arducopter-seconds", type=float, default=60.0,
+                    help="simulated seconds of each ArduCopter run (default 60)")
+    ap.add_argument("--only", default=None,
+                    help="comma-separated sections to run (physics,loop,sitl,ack,realtime,dispersion,memory,"
+                         "bisection,arducopter,rotorpy); default all")
     ap.add_argument("--fleet", default="10,40,100",
                     help="vehicle counts tried at real time in one process (10,40,100; 100 is --count's most)")
     args = ap.parse_args(argv)
     if args.sim_seconds <= 0 or args.repeats < 1 or args.rotorpy_seconds <= 0:
         ap.error("durations must be positive and --repeats at least 1")
 
+    sections = None if args.only is None else set(args.only.split(","))
+
+    def want(name: str) -> bool:
+        return sections is None or name in sections
+
     out: dict[str, object] = {"python": platform.python_version(), "machine": platform.machine()}
-    print(f"physics alone, 1 kHz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...", flush=True)
-    out.update(bench_physics(args.sim_seconds, args.repeats))
-    print(f"  {out['physics_us_per_step']} µs/step, {out['physics_rtf']}x real time")
-    print(f"physics 1 kHz + autopilot 400 Hz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...",
-          flush=True)
-    out.update(bench_loop(args.sim_seconds, args.repeats))
-    print(f"  {out['loop_us_per_step']} µs/step, {out['loop_rtf']}x real time on the estimator, "
-          f"{out['loop_truth_rtf']}x on the truth (estimator +{out['estimator_cost_pct']} %)")
-    print(f"full simulator as fast as possible, telemetry to a UDP sink, {args.sim_seconds:g} s, "
-          f"best of {args.repeats} ...", flush=True)
-    out.update(bench_sitl(args.sim_seconds, args.repeats))
-    print(f"  {out['sitl_rtf']}x real time")
-    print(f"COMMAND_LONG -> COMMAND_ACK at real time over loopback, {args.acks} commands ...", flush=True)
-    out.update(bench_command_ack(args.acks))
-    print(f"  p50 {out['command_ack_p50_ms']} ms, p99 {out['command_ack_p99_ms']} ms, "
-          f"lost {out['command_ack_lost']}")
-    counts = tuple(int(x) for x in args.fleet.split(",") if x)
-    print(f"one vehicle hovering at real time, CPU over {args.realtime_seconds:g} s; then sitl --count "
-          f"{', '.join(map(str, counts))} ...", flush=True)
-    out.update(bench_realtime(args.realtime_seconds, counts))
-    print(f"  {out['realtime_cpu_pct']} % of a core for one vehicle ({out['realtime_cpu_pct_wake10']} % "
-          "with --wake-hz 10); "
-          + "; ".join(f"{n}: {out[f'realtime_{n}_cpu_pct']} %, {out[f'realtime_{n}_rtf']}x" for n in counts)
-          + f"; {out['vehicles_per_core']} held 1.0x per core")
-    print("dispersion study (tools/studies/momentum_wind.yaml, 500 runs) on 1 and 2 local Dask workers ...",
-          flush=True)
-    out.update(bench_dispersion())
-    print(f"  {out['launches_per_s']} launches/s on one worker, {out['launches_per_s_2_workers']} on two "
-          f"(scaling {out['dispersion_scaling']})")
-    print("simulator process memory, as fast as possible for 60 s simulated ...", flush=True)
-    out.update(bench_memory(60.0))
-    print(f"  peak RSS {out['rss_mb']} MB")
-    print("bisection through the link (tools/bisect_velocity.py --spawn --function velocity) ...", flush=True)
-    out.update(bench_bisection())
-    print(f"  {out['bisection_iterations']} iterations in {out['bisection_wall_s']} s "
-          f"(the whole process {out['bisection_process_s']} s)")
-    if not args.no_rotorpy:
+    if want("physics"):
+        print(f"physics alone, 1 kHz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...", flush=True)
+        out.update(bench_physics(args.sim_seconds, args.repeats))
+        print(f"  {out['physics_us_per_step']} µs/step, {out['physics_rtf']}x real time")
+    if want("loop"):
+        print(f"physics 1 kHz + autopilot 400 Hz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...",
+              flush=True)
+        out.update(bench_loop(args.sim_seconds, args.repeats))
+        print(f"  {out['loop_us_per_step']} µs/step, {out['loop_rtf']}x real time on the estimator, "
+              f"{out['loop_truth_rtf']}x on the truth (estimator +{out['estimator_cost_pct']} %)")
+    if want("sitl"):
+        print(f"full simulator as fast as possible, telemetry to a UDP sink, {args.sim_seconds:g} s, "
+              f"best of {args.repeats} ...", flush=True)
+        out.update(bench_sitl(args.sim_seconds, args.repeats))
+        print(f"  {out['sitl_rtf']}x real time")
+    if want("ack"):
+        print(f"COMMAND_LONG -> COMMAND_ACK at real time over loopback, {args.acks} commands ...", flush=True)
+        out.update(bench_command_ack(args.acks))
+        print(f"  p50 {out['command_ack_p50_ms']} ms, p99 {out['command_ack_p99_ms']} ms, "
+              f"lost {out['command_ack_lost']}")
+    if want("realtime"):
+        counts = tuple(int(x) for x in args.fleet.split(",") if x)
+        print(f"one vehicle hovering at real time, CPU over {args.realtime_seconds:g} s; then sitl --count "
+              f"{', '.join(map(str, counts))} ...", flush=True)
+        out.update(bench_realtime(args.realtime_seconds, counts))
+        print(f"  {out['realtime_cpu_pct']} % of a core for one vehicle ({out['realtime_cpu_pct_wake10']} % "
+              "with --wake-hz 10); "
+              + "; ".join(f"{n}: {out[f'realtime_{n}_cpu_pct']} %, {out[f'realtime_{n}_rtf']}x" for n in counts)
+              + f"; {out['vehicles_per_core']} held 1.0x per core")
+    if want("dispersion"):
+        print("dispersion study (tools/studies/momentum_wind.yaml, 500 runs) on 1 and 2 local Dask workers ...",
+              flush=True)
+        out.update(bench_dispersion())
+        print(f"  {out['launches_per_s']} launches/s on one worker, {out['launches_per_s_2_workers']} on two "
+              f"(scaling {out['dispersion_scaling']})")
+    if want("memory"):
+        print("simulator process memory, as fast as possible for 60 s simulated ...", flush=True)
+        out.update(bench_memory(60.0))
+        print(f"  peak RSS {out['rss_mb']} MB")
+    if want("bisection"):
+        print("bisection through the link (tools/bisect_velocity.py --spawn --function velocity) ...", flush=True)
+        out.update(bench_bisection())
+        print(f"  {out['bisection_iterations']} iterations in {out['bisection_wall_s']} s "
+              f"(the whole process {out['bisection_process_s']} s)")
+    if want("arducopter") and not args.no_arducopter:
+        from sitl.backends.arducopter import copter_defaults, find_arducopter
+        binary = args.arducopter or find_arducopter([Path(__file__).resolve().parents[2] / "shared" / "ardupilot"
+                                                     / "arducopter"])
+        if binary is None or not binary.is_file():
+            print("ArduCopter SITL binary not found (--arducopter PATH or $ARDUCOPTER); skipped")
+        else:
+            print(f"ArduCopter ({binary}) as fast as it goes, {args.arducopter_seconds:g} s simulated on its own "
+                  "model, on ours (JSON) and on no physics, best of two ...", flush=True)
+            out.update(bench_arducopter(binary, copter_defaults(binary), args.arducopter_seconds))
+            print(f"  its own model {out['ardupilot_builtin_rtf']}x, on our physics {out['ardupilot_json_rtf']}x "
+                  f"({out['ardupilot_json_frames_per_s']} frames/s; {out['ardupilot_json_vs_builtin']} of its own), "
+                  f"on no physics {out['ardupilot_null_rtf']}x (ours is {out['ardupilot_json_vs_null']} of that)")
+            if "sitl_rtf" in out:
+                out["sitl_vs_arducopter"] = round(float(out["sitl_rtf"]) / float(out["ardupilot_builtin_rtf"]), 2)
+                print(f"  our whole simulator runs {out['sitl_vs_arducopter']}x as fast as ArduCopter on its own model")
+    if want("rotorpy") and not args.no_rotorpy:
         print(f"RotorPy Multirotor + SE3Control, 1 kHz, {args.rotorpy_seconds:g} s simulated ...", flush=True)
         rp = bench_rotorpy(args.rotorpy_seconds)
         if rp is None:

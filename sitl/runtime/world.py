@@ -28,7 +28,7 @@ from typing import Any
 
 from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR
 from sitl.core.frames import Vec3
-from sitl.core.params import INT8, ParamDef, ParamStore
+from sitl.core.params import INT8, INT32, ParamDef, ParamStore
 from sitl.physics import wind as wind_model
 from sitl.physics.model import ExternalWrench
 from sitl.physics.params import VehicleParams
@@ -53,17 +53,20 @@ def world_params(vehicle: VehicleParams) -> tuple[ParamDef, ...]:
         ParamDef("SIM_WIND_T_COEF", 0.01, -1.0, 1.0, "1/m", "Linear profile: fraction gained per metre"),
         ParamDef("SIM_GUST_SPD", 0.0, 0.0, 50.0, "m/s", "Peak speed of the 1-cosine gust"),
         ParamDef("SIM_GUST_DIR", 0.0, -360.0, 360.0, "deg", "Direction the gust comes from (true)"),
-        ParamDef("SIM_GUST_TIME", 0, 0, 60000, "ms", "Set: a gust of this duration starts now (back to 0 after)"),
+        ParamDef("SIM_GUST_TIME", 0, 0, 60000, "ms", "Set: a gust of this duration starts now (back to 0 after)",
+                 ptype=INT32),
         ParamDef("SIM_SHOVE_X", 0.0, -100.0, 100.0, "m/s/s", "Shove: body X acceleration"),
         ParamDef("SIM_SHOVE_Y", 0.0, -100.0, 100.0, "m/s/s", "Shove: body Y acceleration"),
         ParamDef("SIM_SHOVE_Z", 0.0, -100.0, 100.0, "m/s/s", "Shove: body Z acceleration"),
-        ParamDef("SIM_SHOVE_TIME", 0, 0, 60000, "ms", "Set: shove for this long from now (back to 0 after)"),
+        ParamDef("SIM_SHOVE_TIME", 0, 0, 60000, "ms", "Set: shove for this long from now (back to 0 after)",
+                 ptype=INT32),
         ParamDef("SIM_TWIST_X", 0.0, -100.0, 100.0, "rad/s/s", "Twist: body roll acceleration"),
         ParamDef("SIM_TWIST_Y", 0.0, -100.0, 100.0, "rad/s/s", "Twist: body pitch acceleration"),
         ParamDef("SIM_TWIST_Z", 0.0, -100.0, 100.0, "rad/s/s", "Twist: body yaw acceleration"),
-        ParamDef("SIM_TWIST_TIME", 0, 0, 60000, "ms", "Set: twist for this long from now (back to 0 after)"),
+        ParamDef("SIM_TWIST_TIME", 0, 0, 60000, "ms", "Set: twist for this long from now (back to 0 after)",
+                 ptype=INT32),
         ParamDef("SIM_ENGINE_FAIL", 0, 0, 15, "", "Failed motors (bitmask, ArduCopter order: 1 motor 1, ...)",
-                 ptype=INT8),
+                 ptype=INT32),
         ParamDef("SIM_ENGINE_MUL", 0.0, 0.0, 1.0, "", "Throttle multiplier of the failed motors (0: dead)"),
         ParamDef("SIM_BATT_VOLTAGE", full_v, 1.0, 100.0, "V", "Full-charge voltage of the simulated battery"),
     )

@@ -56,7 +56,8 @@ def test_wall_clock_is_read_in_one_module():
                Path("study/engine.py"),  # a study times itself for its runs_per_s
                # the scripted flight against a real ArduCopter, and starting its processes
                Path("analysis/guided_launch.py"), Path("backends/arducopter.py"),
-               Path("analysis/arducopter_speed.py")}
+               Path("analysis/arducopter_speed.py"),
+               Path("parity/probes.py")}  # the parity conversation waits like a ground station
     assert set(readers) <= allowed, sorted(set(readers) - allowed)
 
 

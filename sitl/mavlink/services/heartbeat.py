@@ -50,10 +50,12 @@ class HeartbeatService(Service):
         return []
 
     def tick(self, ctx: Context) -> list[Out]:
+        # The GCS failsafe watches the link timeline (a ground station's heartbeat comes once a
+        # wall second at any speed-up); our own heartbeat is 1 Hz of simulated time, as
+        # ArduCopter's scheduler sends it (measured: 10 a wall second at --speedup 10).
         ctx.commands.check_gcs(ctx.link_us)
-        # Paced on the link timeline: a ground station expects 1 Hz of wall time.
-        if self._next_us is not None and ctx.link_us < self._next_us:
+        if self._next_us is not None and self._next_us - PERIOD_US <= ctx.sim_us < self._next_us:
             return []
-        self._next_us = ctx.link_us + PERIOD_US if self._next_us is None else \
-            max(self._next_us + PERIOD_US, ctx.link_us)
+        self._next_us = ctx.sim_us + PERIOD_US if self._next_us is None or ctx.sim_us < self._next_us - PERIOD_US \
+            else max(self._next_us + PERIOD_US, ctx.sim_us)
         return [Out(heartbeat_message(ctx))]
