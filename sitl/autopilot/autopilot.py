@@ -56,7 +56,7 @@ from sitl.autopilot.rc_input import RcInput
 from sitl.autopilot.yaw import YawControl
 from sitl.core.frames import Vec3, euler_from_quat
 from sitl.core.geo import GeoPoint, LocalFrame
-from sitl.core.params import INT8, ParamDef, ParamStore
+from sitl.core.params import INT8, INT32, ParamDef, ParamStore
 from sitl.physics.battery import BatteryState
 from sitl.physics.launch import Refusal
 from sitl.physics.model import VehicleState
@@ -65,6 +65,10 @@ from sitl.physics.sensors import Readings
 
 PARAMS = (
     ParamDef("DISARM_DELAY", 10, 0, 127, "s", "Disarm after this long landed and idle (0: never)", ptype=INT8),
+    # ArduCopter's bitmask of pre-arm checks; here 0 skips them all (as a forced arm) and any other
+    # value runs all of ours (the state, the ground, the mode, the battery, the fence).
+    ParamDef("ARMING_CHECK", 1, 0, 2**31 - 1, "", "Pre-arm checks (0: none; any other value: all)",
+             ptype=INT32),
 )
 
 #: Every autopilot parameter, in the order a ground station lists them.

@@ -86,11 +86,14 @@ class Commander:
         """Arm the motors (ArduCopter's checks unless ``force``)."""
         if self.armed:
             return ACCEPTED
-        if not force:
+        if not force and self.params.get_int("ARMING_CHECK") != 0:
             problem = self._prearm_problem()
             if problem:
-                self.status(f"PreArm: {problem}", Severity.CRITICAL)
-                return Outcome(Result.FAILED, f"PreArm: {problem}")
+                # ArduCopter's wording: "Arm: ..." for what the arming itself checks, "PreArm: ..." for
+                # the pre-arm checks; both at CRITICAL.
+                text = problem if problem.startswith(("Arm: ", "PreArm: ")) else f"PreArm: {problem}"
+                self.status(text, Severity.CRITICAL)
+                return Outcome(Result.FAILED, text)
         self.armed = True
         self._idle_since_us = self.now_us
         self._liftoff = False
@@ -107,7 +110,7 @@ class Commander:
         if not self.landed:
             return "vehicle is not on the ground"
         if self.mode_id not in ARMABLE:
-            return f"mode {self.mode_id.name} not armable"
+            return f"Arm: {self.mode_id.name} mode not armable"
         if self.failsafes.battery.level > 0:
             return "battery failsafe"
         if 0 < arm_volt and 0 < self.battery.voltage_v < arm_volt:
@@ -121,7 +124,7 @@ class Commander:
         if not self.armed:
             return ACCEPTED
         if not self.landed and not force:
-            return denied("Disarm: vehicle is flying (force to override)")
+            return Outcome(Result.FAILED, "Disarm: vehicle is flying (force to override)")   # as ArduCopter
         self._disarm("Disarming motors")
         return ACCEPTED
 
@@ -138,6 +141,10 @@ class Commander:
         if new is None:
             return denied(f"Mode {mid.name} is not supported by this vehicle")
         problem = self._call_mode(lambda ctx: new.enter(ctx))
+        if problem and not self.armed and self.landed:
+            # ArduCopter takes any of its modes on the ground while disarmed (AUTO with no mission, RTL)
+            # and checks the mode when it arms ("PreArm: Mode requires mission", "Arm: ... not armable").
+            problem = None
         if problem:
             self.status(f"Mode change to {mid.name} failed: {problem}", Severity.WARNING)
             return Outcome(Result.FAILED, f"Mode change to {mid.name} failed: {problem}")
@@ -170,16 +177,16 @@ class Commander:
         if not (math.isfinite(alt_m) and 0.0 < alt_m <= MAX_TAKEOFF_ALT_M):
             return denied(f"takeoff altitude {alt_m} m is not in (0, {MAX_TAKEOFF_ALT_M:g}]")
         if self.mode_id is not ModeId.GUIDED:
-            return denied("takeoff needs GUIDED mode")
+            return Outcome(Result.FAILED, "Takeoff: needs GUIDED mode")   # ArduCopter: FAILED
         if not self.armed:
-            return rejected("arm first")
+            return Outcome(Result.FAILED, "Takeoff: arm first")   # ArduCopter: FAILED
         guided = self._guided()
         pos = self.position()
         target = (pos[0], pos[1], self.home_ned[2] - alt_m)
         if not self.landed:
             if self._liftoff and guided.holding(target):
                 return ACCEPTED  # the same takeoff, sent again
-            return rejected("already flying")
+            return Outcome(Result.FAILED, "Takeoff: already flying")   # ArduCopter: FAILED
         self._liftoff = True
         self._call_mode(lambda ctx: guided.goto(ctx, target))
         self.status(f"Takeoff to {alt_m:.1f} m")
@@ -230,19 +237,6 @@ class Commander:
             return denied(f"speed {speed_mps} m/s is not in (0, {MAX_NAV_SPEED_MPS:g}]")
         self.nav_speed_mps = speed_mps
         self._call_mode(lambda ctx: self.mode.set_speed(ctx, speed_mps))
-        return ACCEPTED
-
-    def change_altitude(self, alt_above_home_m: float) -> Outcome:
-        """MAV_CMD_DO_CHANGE_ALTITUDE in GUIDED: go to that height above home where the vehicle is going."""
-        if not (math.isfinite(alt_above_home_m) and 0.0 < alt_above_home_m <= MAX_TAKEOFF_ALT_M):
-            return denied(f"altitude {alt_above_home_m} m is not in (0, {MAX_TAKEOFF_ALT_M:g}]")
-        refusal = self._guided_ready("a change of altitude")
-        if refusal is not None:
-            return refusal
-        guided = self._guided()
-        n, e, _ = guided.hold
-        target = (n, e, self.home_ned[2] - alt_above_home_m)
-        self._call_mode(lambda ctx: guided.goto(ctx, target))
         return ACCEPTED
 
     def condition_yaw(self, angle_deg: float, rate_dps: float, direction: int, relative: bool) -> Outcome:
@@ -313,11 +307,12 @@ class Commander:
             self.set_mode(ModeId.LOITER)
 
     def start_mission(self, first: int | None = None) -> Outcome:
-        """MISSION_START: AUTO from ``first`` (or the start)."""
-        if not self.mission.ready():
-            return denied("no mission loaded")
+        """MISSION_START: AUTO from ``first`` (or the start).  Disarmed, it is the change to AUTO
+        (ArduCopter's answer, with a mission or without); armed with no mission, FAILED."""
         if not self.armed:
-            return rejected("arm first")
+            return self.set_mode(ModeId.AUTO)
+        if not self.mission.ready():
+            return Outcome(Result.FAILED, "Mode change to AUTO failed: no mission loaded")
         self.mission.reset()
         if first is not None and first > 0 and not self.mission.set_current(first):
             return denied(f"no mission item {first}")
@@ -330,9 +325,9 @@ class Commander:
         return ACCEPTED
 
     def set_mission_current(self, seq: int) -> Outcome:
-        """MISSION_SET_CURRENT / DO_SET_MISSION_CURRENT."""
+        """MISSION_SET_CURRENT / DO_SET_MISSION_CURRENT (no such item: DENIED, FAILED when armed, as ArduCopter)."""
         if not self.mission.set_current(seq):
-            return denied(f"no mission item {seq}")
+            return Outcome(Result.FAILED if self.armed else Result.DENIED, f"no mission item {seq}")
         self.events.append(MissionCurrent(self.mission.current_seq))
         return ACCEPTED
 

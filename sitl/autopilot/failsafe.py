@@ -17,18 +17,20 @@ from sitl.autopilot.modes import ModeId
 from sitl.core.params import INT8, INT32, ParamDef, ParamStore
 
 PARAMS = (
-    ParamDef("FS_GCS_ENABLE", 1, 0, 5, "",
+    # ArduCopter's defaults: the GCS failsafe off, a 3300 mAh pack with a 10.5 V low warning and
+    # no actions; a vehicle file gives its own pack's (the default vehicle's 6S: its params:).
+    ParamDef("FS_GCS_ENABLE", 0, 0, 5, "",
              "GCS heartbeat failsafe: 0 off, 1 RTL, 2 continue the mission in AUTO else RTL, 5 LAND",
              ptype=INT8),
     ParamDef("FS_GCS_TIMEOUT", 5, 2, 120, "s", "Heartbeat silence that triggers the GCS failsafe"),
-    ParamDef("BATT_CAPACITY", 10000, 0, 1000000, "mAh", "Battery capacity the monitor assumes", ptype=INT32),
-    ParamDef("BATT_LOW_VOLT", 21.0, 0, 100, "V", "Low-battery voltage (0: off)"),
-    ParamDef("BATT_LOW_MAH", 1500, 0, 1000000, "mAh", "Low-battery remaining capacity (0: off)"),
+    ParamDef("BATT_CAPACITY", 3300, 0, 1000000, "mAh", "Battery capacity the monitor assumes", ptype=INT32),
+    ParamDef("BATT_LOW_VOLT", 10.5, 0, 100, "V", "Low-battery voltage (0: off)"),
+    ParamDef("BATT_LOW_MAH", 0, 0, 1000000, "mAh", "Low-battery remaining capacity (0: off)"),
     ParamDef("BATT_LOW_TIMER", 10, 0, 120, "s", "How long the voltage must stay low to count", ptype=INT8),
-    ParamDef("BATT_FS_LOW_ACT", 2, 0, 2, "", "Low-battery action: 0 warn, 1 LAND, 2 RTL", ptype=INT8),
-    ParamDef("BATT_CRT_VOLT", 19.8, 0, 100, "V", "Critical-battery voltage (0: off)"),
-    ParamDef("BATT_CRT_MAH", 500, 0, 1000000, "mAh", "Critical-battery remaining capacity (0: off)"),
-    ParamDef("BATT_FS_CRT_ACT", 1, 0, 2, "", "Critical-battery action: 0 warn, 1 LAND, 2 RTL", ptype=INT8),
+    ParamDef("BATT_FS_LOW_ACT", 0, 0, 2, "", "Low-battery action: 0 warn, 1 LAND, 2 RTL", ptype=INT8),
+    ParamDef("BATT_CRT_VOLT", 0, 0, 100, "V", "Critical-battery voltage (0: off)"),
+    ParamDef("BATT_CRT_MAH", 0, 0, 1000000, "mAh", "Critical-battery remaining capacity (0: off)"),
+    ParamDef("BATT_FS_CRT_ACT", 0, 0, 2, "", "Critical-battery action: 0 warn, 1 LAND, 2 RTL", ptype=INT8),
     ParamDef("BATT_ARM_VOLT", 0, 0, 100, "V", "Minimum voltage to arm (0: off)"),
 )
 

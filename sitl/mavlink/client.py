@@ -244,6 +244,8 @@ class VehicleClient:
                     mav.send(last_sent)  # our last item or its ACK was lost
                 continue
             if m.get_type() == "MISSION_ACK":
+                if m.type == MAV.MAV_MISSION_INVALID_SEQUENCE:
+                    continue   # a duplicate of ours arrived (ArduPilot says so and goes on)
                 return m.type
             if not 0 <= m.seq < len(items):
                 continue

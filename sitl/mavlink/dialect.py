@@ -14,7 +14,7 @@ from pymavlink.dialects.v20 import ardupilotmega as mavlink2
 from sitl.mavlink import extra_messages
 
 MAV = mavlink2
-extra_messages.register()  # AVAILABLE_MODES and PROTOCOL_VERSION, which the dialect lacks
+extra_messages.register()  # AVAILABLE_MODES, which the dialect lacks
 
 # Identity: an ArduCopter quadrotor, system 1 component 1 (MAV_COMP_ID_AUTOPILOT1).
 MAV_TYPE_QUADROTOR = MAV.MAV_TYPE_QUADROTOR

@@ -1,9 +1,11 @@
-"""Two messages ArduPilot's ground stations use that pymavlink's ardupilotmega dialect lacks.
+"""A message ArduPilot's ground stations use that pymavlink's ardupilotmega dialect lacks.
 
 * AVAILABLE_MODES (435, the standard-modes protocol): QGroundControl asks for
   it (REQUEST_MESSAGE, param2 = the mode index, 0 for all) to list a vehicle's
   modes;
-* PROTOCOL_VERSION (300): the answer to MAV_CMD_REQUEST_PROTOCOL_VERSION.
+
+(PROTOCOL_VERSION, 300, is not sent: ArduCopter 4.7 answers MAV_CMD_REQUEST_PROTOCOL_VERSION with
+UNSUPPORTED, measured, and so does this vehicle.)
 
 They are written in the shape pymavlink's generator gives its classes, with
 the CRC extras of their message definitions (134 and 217, computed from the
@@ -18,7 +20,6 @@ import struct
 from pymavlink.dialects.v20 import ardupilotmega as _mav
 
 MSG_ID_AVAILABLE_MODES = 435
-MSG_ID_PROTOCOL_VERSION = 300
 #: MAV_STANDARD_MODE values, and MAV_MODE_PROPERTY bits.
 STANDARD_MODE_NON_STANDARD, STANDARD_MODE_POSITION_HOLD, STANDARD_MODE_ORBIT = 0, 1, 2
 STANDARD_MODE_CRUISE, STANDARD_MODE_ALTITUDE_HOLD, STANDARD_MODE_SAFE_RECOVERY = 3, 4, 5
@@ -66,45 +67,6 @@ class AvailableModes(_mav.MAVLink_message):
             self._mode_name_raw), force_mavlink1=force_mavlink1)
 
 
-class ProtocolVersion(_mav.MAVLink_message):
-    """PROTOCOL_VERSION: the MAVLink versions the vehicle speaks (×100)."""
-
-    id = MSG_ID_PROTOCOL_VERSION
-    msgname = "PROTOCOL_VERSION"
-    fieldnames = ["version", "min_version", "max_version", "spec_version_hash", "library_version_hash"]
-    ordered_fieldnames = fieldnames
-    fieldtypes = ["uint16_t", "uint16_t", "uint16_t", "uint8_t", "uint8_t"]
-    fielddisplays_by_name: dict[str, str] = {}
-    fieldenums_by_name: dict[str, str] = {}
-    fieldunits_by_name: dict[str, str] = {}
-    native_format = bytearray(b"<HHHBB")
-    orders = [0, 1, 2, 3, 4]
-    lengths = [1, 1, 1, 8, 8]
-    array_lengths = [0, 0, 0, 8, 8]
-    crc_extra = 217
-    unpacker = struct.Struct("<HHH8B8B")
-    instance_field = None
-    instance_offset = -1
-
-    def __init__(self, version: int, min_version: int, max_version: int, spec_version_hash: list[int],
-                 library_version_hash: list[int]) -> None:
-        _mav.MAVLink_message.__init__(self, ProtocolVersion.id, ProtocolVersion.msgname)
-        self._fieldnames = ProtocolVersion.fieldnames
-        self._instance_field = ProtocolVersion.instance_field
-        self._instance_offset = ProtocolVersion.instance_offset
-        self.version = version
-        self.min_version = min_version
-        self.max_version = max_version
-        self.spec_version_hash = spec_version_hash
-        self.library_version_hash = library_version_hash
-
-    def pack(self, mav, force_mavlink1: bool = False) -> bytes:
-        return self._pack(mav, self.crc_extra, self.unpacker.pack(
-            self.version, self.min_version, self.max_version, *self.spec_version_hash,
-            *self.library_version_hash), force_mavlink1=force_mavlink1)
-
-
 def register() -> None:
-    """Let pymavlink's ardupilotmega parser decode both messages."""
+    """Let pymavlink's ardupilotmega parser decode it."""
     _mav.mavlink_map.setdefault(AvailableModes.id, AvailableModes)
-    _mav.mavlink_map.setdefault(ProtocolVersion.id, ProtocolVersion)

@@ -63,9 +63,64 @@ KEPT: tuple[Kept, ...] = (
                                        "under its names and units)"),
     Kept("params", "RTL_ALT_M", (O,), "ArduCopter 4.7 renames RTL_ALT (cm) to RTL_ALT_M (m) and MAVSDK 4.1 reads "
                                       "it, but this 4.7.0-dev build has not renamed it yet: served as an alias"),
+    Kept("params", "SIM_BATT_VOLTAGE", (D,), "the simulated pack is the vehicle file's (6S, 25.2 V full); "
+                                            "ArduPilot's SITL simulates a 3S"),
+    Kept("params", "PSC_VELZ_I", (D,), "no vertical acceleration loop (PSC_ACCZ_*): the model-based collective "
+                                       "gives the thrust, and this integral takes up what the model misses, "
+                                       "as ArduCopter's PSC_ACCZ_I does"),
+    Kept("params", "FRAME_CLASS", (D,), "a set-up quad X: the firmware's default 0 is an unconfigured board "
+                                        "(QGroundControl asks for setup on 0)"),
+    Kept("params", "COMPASS_*", (D,), "one calibrated compass: ArduPilot's SITL detects three at start and "
+                                      "its firmware defaults are an unconfigured board's"),
+    Kept("params", "SIM_GPS1_ENABLE", (D,), "the firmware's default 0 is set to 1 by its SITL at start; ours "
+                                            "starts with its GPS on"),
+    Kept("params", "INS_ACCOFFS_*", (D,), "a calibrated accelerometer (QGroundControl asks for setup on zero offsets)"),
+    # --- ArduCopter parameters clients read that we lack, and what that costs ---------------------
+    Kept("params", "FLTMODE*", (R,), "no flight-mode switch on an RC channel (follow-up): modes are set by "
+                                     "command; QGroundControl's flight-modes page is empty"),
+    Kept("params", "FS_THR_ENABLE", (R,), "no RC receiver to lose: the throttle failsafe has nothing to watch"),
+    Kept("params", "BATT_MONITOR", (R,), "the battery monitor is always on (analog voltage and current); "
+                                         "QGroundControl's power page shows the BATT_* values"),
+    Kept("params", "INS_USE*", (R,), "QGroundControl reads INS_USE* and the 2nd/3rd accelerometer's offsets only "
+                                     "where INS_USE exists: without it, it checks the first (INS_ACCOFFS_*)"),
+    Kept("params", "INS_ACC[23]OFFS_X", (R,), "see INS_USE: one accelerometer"),
     # --- on purpose: what scripts need ---------------------------------------------------------
     Kept("streams", "unasked.*", (O, D), "streams flow from the start (ArduCopter sends nothing until a ground "
                                          "station asks, which scripts and loggers trip over)"),
+    Kept("streams", "*ESC_TELEMETRY_1_TO_4", (R,), "no ESC telemetry is simulated"),
+    Kept("streams", "*TERRAIN_REPORT", (R,), "no terrain database"),
+    Kept("streams", "*SCALED_IMU3", (R,), "two IMUs (RAW_IMU, SCALED_IMU2), not ArduPilot SITL's three"),
+    Kept("streams", "*SCALED_PRESSURE2", (R,), "one barometer, not ArduPilot SITL's two"),
+    Kept("streams", "*LOCAL_POSITION_NED", (O,), "ArduCopter lists LOCAL_POSITION in its POSITION group "
+                                                 "but sent none here; ours sends it, as the group says"),
+    Kept("streams", "interval.*", (O,), "a message only we send (HIGHRES_IMU, ATTITUDE_QUATERNION, "
+                                        "EXTENDED_SYS_STATE, HOME_POSITION, SIM_STATE, FENCE_STATUS)"),
+    Kept("streams", "request.*", (O,), "a message only we send"),
+    # --- on purpose: identity ------------------------------------------------------------------
+    Kept("identity", "AUTOPILOT_VERSION.flight_sw_version", (D,), "we claim the last stable release (4.6.0); "
+                                                                  "the reference is a 4.7 development build"),
+    Kept("identity", "AUTOPILOT_VERSION.release_type", (D,), "stable (255) against dev (0): see the version"),
+    Kept("identity", "AUTOPILOT_VERSION.capability.*", (D,), "a capability we do not have is not claimed "
+                                                             "(compass calibration, flight termination, "
+                                                             "SET_ATTITUDE_TARGET, terrain)"),
+    Kept("identity", "AVAILABLE_MODES.count", (D,), "the modes this vehicle flies (9 of ArduCopter's 24)"),
+    Kept("identity", "mode.*", (R,), "a mode this vehicle does not fly is not offered (its number is refused)"),
+    # --- on purpose: commands ------------------------------------------------------------------
+    Kept("commands", "*: DO_DIGICAM_CONTROL", (D,), "no camera: UNSUPPORTED, not a pretended ACCEPTED"),
+    Kept("commands", "*: DO_SET_CAM_TRIGG_DIST 0", (D,), "no camera: UNSUPPORTED"),
+    Kept("commands", "*: DO_PARACHUTE 0", (D,), "no parachute: UNSUPPORTED"),
+    Kept("commands", "*: DO_GRIPPER 1 1", (D,), "no gripper: UNSUPPORTED (ArduCopter: FAILED, one not enabled)"),
+    Kept("commands", "*: PREFLIGHT_CALIBRATION baro", (D,), "no sensor calibration is simulated: UNSUPPORTED"),
+    Kept("commands", "bad: DO_SET_HOME far", (D,), "ArduCopter takes a home 1,100 km away (and then refuses "
+                                                   "to take off, saying nothing); ours refuses beyond 50 km "
+                                                   "with a STATUSTEXT"),
+    Kept("commands", "NaN: *", (D,), "ArduCopter's SITL build traps floating-point exceptions: a NaN mode "
+                                     "number aborts it (\"Floating point exception - aborting\"); ours answers"),
+    # --- on purpose: refusals ------------------------------------------------------------------
+    Kept("refusals", "*: texts", (D,), "ours says why in a STATUSTEXT where ArduCopter gives only the result code"),
+    Kept("refusals", "prearm severities", (D,), "see the texts: ours warns where ArduCopter is silent"),
+    # --- on purpose: FTP -----------------------------------------------------------------------
+    Kept("ftp", "CreateFile", (D,), "our files are read-only (no SD card to write to)"),
 )
 
 
@@ -73,6 +128,9 @@ def explain(finding: Any) -> str | None:
     """The reason a non-identical finding is kept, or None."""
     if finding.category == "params" and finding.verdict == R and finding.key not in CLIENT_READS:
         return "an ArduCopter feature this simulator does not model: absent, never served as a dead value"
+    if finding.category == "params" and finding.verdict == D and finding.ours["type"] == finding.reference["type"] \
+            and abs(finding.ours["default"] - finding.reference["value"]) <= 1e-5 * max(1.0, abs(finding.ours["default"])):
+        return "as ArduPilot's SITL defaults file (copter.parm, which sim_vehicle.py loads) sets it"
     for rule in KEPT:
         if rule.category == finding.category and finding.verdict in rule.verdicts \
                 and fnmatchcase(finding.key, rule.pattern):

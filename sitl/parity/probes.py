@@ -660,7 +660,11 @@ def probe_missions(c: Conversation, obs: Observations) -> None:
     a = c.client.recv("MISSION_ACK", 2.0)
     out["error: a waypoint in a fence"] = None if a is None else a.type
     mav.mission_count_send(c.sysid, 1, 3, 0)
-    out["error: upload left unfinished"] = _sequence(c, 12.0)
+    seq = _sequence(c, 15.0)
+    # How it ends, and that it asked again meanwhile (each asks once a second; the counts differ by one
+    # or two with the wall clock's share of a speed-up).
+    out["error: upload left unfinished"] = [seq[0] if seq else "(nothing)", "asked again" if len(seq) > 2 else
+                                            "never asked again", seq[-1] if seq else "(nothing)"]
     mav.mission_request_int_send(c.sysid, 1, 50, 0)
     a = c.client.recv(["MISSION_ACK", "MISSION_ITEM_INT"], 2.0)
     out["error: request of item 50 of none"] = None if a is None else (

@@ -8,7 +8,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from sitl.parity.compare import IDENTICAL, Finding, compare
-from sitl.parity.probes import Observations, converse
+from sitl.parity.probes import Conversation, Observations, converse, probe_params
 from sitl.parity.vehicles import start_ours, start_reference
 
 
@@ -36,6 +36,21 @@ def run(binary: Path, copter_parm: Path | None, speedup: float = 10.0,
         finally:
             v.stop()
     ours, ref = observations["ours"], observations["reference"]
+    # A parameter's default is the firmware's own, not copter.parm's (which sim_vehicle.py loads, so
+    # the conversation runs with it): read once more from an ArduCopter started with no defaults file.
+    say("ArduCopter without copter.parm: its parameters' defaults")
+    bare = start_reference(binary, None, speedup)
+    try:
+        c = Conversation(bare)
+        c.sim_wait(3.0)
+        bare_obs: Observations = {}
+        probe_params(c, bare_obs)
+    finally:
+        bare.stop()
+    for name, p in ref.get("params", {}).items():
+        b = bare_obs.get("params", {}).get(name)
+        if b is not None:
+            p["default"] = b["default"]
     findings = compare(ours, ref)
     matched = sum(1 for f in findings if f.category == "params" and f.verdict == IDENTICAL)
     av = ref.get("identity", {}).get("AUTOPILOT_VERSION.flight_sw_version", "?")

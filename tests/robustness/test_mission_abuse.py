@@ -41,20 +41,20 @@ def test_count_0_clears_then_reupload(target):
 def test_out_of_order_and_duplicate_items(target):
     c = target.client
     c.conn.mav.mission_count_send(1, 1, 3, 0)
-    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 0
+    assert c.recv("MISSION_REQUEST", 2.0).seq == 0
     _send_item(target, 2)  # out of order: re-requested
-    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 0
+    assert c.recv("MISSION_REQUEST", 2.0).seq == 0
     _send_item(target, 0)
-    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 1
+    assert c.recv("MISSION_REQUEST", 2.0).seq == 1
     _send_item(target, 0)  # duplicate
-    assert c.recv("MISSION_REQUEST_INT", 2.0).seq == 1
+    assert c.recv("MISSION_REQUEST", 2.0).seq == 1
     _send_item(target, 1)
     _send_item(target, 1)
     _send_item(target, 2)
     acks = []
     end = time.monotonic() + 2.0
     while time.monotonic() < end:
-        m = c.recv(["MISSION_ACK", "MISSION_REQUEST_INT"], 0.3)
+        m = c.recv(["MISSION_ACK", "MISSION_REQUEST"], 0.3)
         if m is not None and m.get_type() == "MISSION_ACK":
             acks.append(m.type)
     assert acks == [MAV.MAV_MISSION_ACCEPTED]
@@ -66,7 +66,7 @@ def test_out_of_order_and_duplicate_items(target):
 def test_ack_before_the_end_keeps_the_old_mission(target):
     c = target.client
     c.conn.mav.mission_count_send(1, 1, 4, 0)
-    c.recv("MISSION_REQUEST_INT", 2.0)
+    c.recv("MISSION_REQUEST", 2.0)
     _send_item(target, 0)
     c.conn.mav.mission_ack_send(1, 1, MAV.MAV_MISSION_ACCEPTED, 0)
     assert "cancelled" in c.recv("STATUSTEXT", 2.0).text
@@ -76,14 +76,14 @@ def test_ack_before_the_end_keeps_the_old_mission(target):
 def test_client_vanishes_mid_upload(target):
     c = target.client
     c.conn.mav.mission_count_send(1, 1, 5, 0)
-    c.recv("MISSION_REQUEST_INT", 2.0)
+    c.recv("MISSION_REQUEST", 2.0)
     _send_item(target, 0)
     # Gone.  The vehicle re-requests item 1 five times, 1.5 s apart, then gives up.
     requests = 0
     ack = None
     end = time.monotonic() + 12.0
     while time.monotonic() < end and ack is None:
-        m = c.recv(["MISSION_REQUEST_INT", "MISSION_ACK"], 1.0)
+        m = c.recv(["MISSION_REQUEST", "MISSION_ACK"], 1.0)
         if m is None:
             continue
         if m.get_type() == "MISSION_ACK":

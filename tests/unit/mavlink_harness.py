@@ -72,7 +72,7 @@ def upload(h: Harness, items: list[Any], link: int = 0) -> list[Any]:
     """Upload ``items`` through the harness, checking each request; returns the MISSION_ACKs."""
     h.send(MAV.MAVLink_mission_count_message(1, 1, len(items), 0), link)
     for it in items:
-        reqs = h.of(h.take(link), "MISSION_REQUEST_INT")
+        reqs = h.of(h.take(link), "MISSION_REQUEST")
         assert reqs and reqs[-1].seq == it.seq
         h.send(it, link)
     return h.of(h.take(link), "MISSION_ACK")

@@ -186,6 +186,7 @@ def test_launch_refused_without_rocket_and_in_rtl(hover):
 
 def test_gcs_loss_triggers_rtl(hover):
     ap = hover.autopilot
+    ap.params.set("FS_GCS_ENABLE", 1)   # the default vehicle file's (ArduCopter's default is off)
     ap.on_gcs_heartbeat(hover.t_us)
     hover.run_for(3.0)
     ap.check_gcs(hover.t_us)
@@ -203,7 +204,7 @@ def test_no_gcs_ever_seen_means_no_failsafe(hover):
 
 
 def test_low_battery_triggers_rtl(default_vehicle):
-    sim = Simulation(default_vehicle, scenario="hover50", param_overrides={"BATT_LOW_MAH": 9990})
+    sim = Simulation(default_vehicle, scenario="hover50", param_overrides={"BATT_LOW_MAH": 9990, "BATT_FS_LOW_ACT": 2})
     assert sim.run_until(lambda s: s.autopilot.mode_id is ModeId.RTL, 30.0)
     texts = _texts(sim.drain_events())
     assert any("Battery low" in t and "RTL" in t for t in texts)
@@ -256,7 +257,7 @@ def test_arming_checks(default_vehicle):
 
 def test_disarm_in_flight_needs_force(hover):
     ap = hover.autopilot
-    assert ap.disarm().result is Result.DENIED and ap.armed
+    assert ap.disarm().result is Result.FAILED and ap.armed   # ArduCopter's answer, measured
     assert ap.disarm(force=True).ok and not ap.armed
 
 

@@ -82,7 +82,7 @@ def test_rc_override_maps_channels_and_times_out(default_vehicle):
     p = ap.pilot
     assert p.pitch == pytest.approx(-1.0) and p.yaw == pytest.approx(0.4) and p.throttle == pytest.approx(0.5)
     sim.run_for(2.0)
-    assert sim.state.vel_ned_mps[0] > 3.0  # full forward stick: flying north
+    assert math.hypot(*sim.state.vel_ned_mps[:2]) > 3.0  # full forward stick (turning: 0.4 of PILOT_Y_RATE)
     ap.check_rc(2_900_000)
     assert ap.pilot.pitch == pytest.approx(-1.0)  # RC_OVERRIDE_TIME (3 s) not yet up
     ap.check_rc(3_100_000)

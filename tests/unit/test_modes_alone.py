@@ -59,7 +59,8 @@ def test_the_yaw_stick_turns_the_heading_target_by_pilot_y_rate():
     c = _ctx()
     c.pilot = PilotInput(yaw=1.0)
     t = Loiter().update(c, 0.5)
-    assert t.yaw_rad == pytest.approx(math.radians(45.0)) and t.yaw_rate_radps == pytest.approx(math.radians(90))
+    rate = math.radians(202.5)   # PILOT_Y_RATE's default, ArduCopter's
+    assert t.yaw_rad == pytest.approx(0.5 * rate) and t.yaw_rate_radps == pytest.approx(rate)
 
 
 def test_guided_flies_a_straight_line_and_a_velocity_times_out():

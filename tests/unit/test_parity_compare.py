@@ -23,7 +23,7 @@ def test_verdicts_and_stream_rates_within_a_quarter_are_one_rate():
     assert f[("streams", "group.EXTRA1.AHRS2")].verdict == DIFFERENT         # 2 vs 4
     assert f[("streams", "group.EXTRA1.PID_TUNING")].verdict == ONLY_REFERENCE
     assert f[("streams", "request.SYSTEM_TIME")].verdict == DIFFERENT
-    assert f[("identity", "mode.27")].verdict == ONLY_REFERENCE and f[("identity", "mode.27")].unexplained
+    assert f[("identity", "mode.27")].verdict == ONLY_REFERENCE and "not offered" in f[("identity", "mode.27")].reason
     assert f[("identity", "HEARTBEAT.type")].verdict == IDENTICAL and not f[("identity", "HEARTBEAT.type")].unexplained
 
 
@@ -33,7 +33,7 @@ def test_parameters_compare_type_and_default_and_the_kept_rules_apply():
                        "SIM_SHOVE_TIME": p("REAL32", 0), "LNCH_VEL": p("REAL32", 60), "FENCE_RADIUS": p("REAL32", 300)}}
     ref = {"params": {"ANGLE_MAX": p("INT16", 3000), "ATC_ANG_RLL_P": p("REAL32", 4.5),
                       "SIM_SHOVE_TIME": p("INT32", 0), "FENCE_RADIUS": p("REAL32", 150, 300),
-                      "EK3_ENABLE": p("INT8", 1), "FLTMODE1": p("INT8", 7, 0)}}
+                      "EK3_ENABLE": p("INT8", 1), "SYSID_THISMAV": p("INT16", 1)}}
     f = _by_key(compare(ours, ref))
     assert f[("params", "ANGLE_MAX")].verdict == IDENTICAL
     # A default the defaults file changed is still the same default.
@@ -43,9 +43,9 @@ def test_parameters_compare_type_and_default_and_the_kept_rules_apply():
     assert f[("params", "LNCH_VEL")].verdict == ONLY_OURS and not f[("params", "LNCH_VEL")].unexplained
     # A feature we do not model is absent, kept; one a client reads is not covered by that.
     assert not f[("params", "EK3_ENABLE")].unexplained
-    assert "FLTMODE1" in CLIENT_READS and f[("params", "FLTMODE1")].unexplained
+    assert "SYSID_THISMAV" in CLIENT_READS and f[("params", "SYSID_THISMAV")].unexplained
     s = summary(compare(ours, ref))["params"]
     assert (s[IDENTICAL], s[DIFFERENT], s[ONLY_OURS], s[ONLY_REFERENCE]) == (3, 1, 1, 2)
     assert s["unexplained"] == 2 and s["kept"] == 2
     text = markdown(compare(ours, ref), {"params": {"ours": 5, "reference": 6, "matched": 3}})
-    assert "**unexplained**" in text and "`FLTMODE1`" in text and "EK3_ENABLE" not in text
+    assert "**unexplained**" in text and "`SYSID_THISMAV`" in text and "EK3_ENABLE" not in text

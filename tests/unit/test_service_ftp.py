@@ -59,7 +59,7 @@ def test_param_pck_holds_every_parameter_with_its_type_and_value():
     assert total == len(reg) and [e[0] for e in entries] == list(reg.names)
     by_name = {e[0]: e for e in entries}
     assert by_name["ANGLE_MAX"][1:3] == (2, 3000)  # INT16
-    assert by_name["WPNAV_SPEED"][2] == pytest.approx(777.0) and by_name["WPNAV_SPEED"][3] == pytest.approx(500.0)
+    assert by_name["WPNAV_SPEED"][2] == pytest.approx(777.0) and by_name["WPNAV_SPEED"][3] == pytest.approx(1000.0)
     assert by_name["ANGLE_MAX"][3] is None  # a default equal to the value is left out
 
 
@@ -88,7 +88,8 @@ def test_read_file_crc_and_listing():
     assert struct.unpack("<I", crc[6])[0] == crc32_ardupilot(whole)
     (listing,) = _ftp(h, 20, 0, 3, b"/")
     names = listing[6].split(b"\0")
-    assert b"D@PARAM" in names and any(n.startswith(b"Fparams.parm\t") for n in names)
+    # ArduPilot lists no virtual directory at the root (measured), but reads @PARAM when asked
+    assert b"D@PARAM" not in names and any(n.startswith(b"Fparams.parm\t") for n in names)
     (inside,) = _ftp(h, 21, 0, 3, b"@PARAM")
     assert inside[6].startswith(b"Fparam.pck\t")
     assert _ftp(h, 22, 0, 3, b"/", offset=50)[0][2] == NAK  # past the last entry: EOF

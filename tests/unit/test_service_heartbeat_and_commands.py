@@ -16,7 +16,7 @@ def test_heartbeat_fields_follow_the_vehicle():
     h.advance(0.05)
     hb = h.of(h.take(), "HEARTBEAT")[-1]
     assert (hb.type, hb.autopilot, hb.custom_mode) == (MAV.MAV_TYPE_QUADROTOR, MAV.MAV_AUTOPILOT_ARDUPILOTMEGA, 0)
-    assert hb.base_mode == MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED and hb.system_status == MAV.MAV_STATE_STANDBY
+    assert hb.base_mode == 81 and hb.system_status == MAV.MAV_STATE_STANDBY   # ArduCopter's in STABILIZE
     assert hb.get_srcSystem() == 1 and hb.get_srcComponent() == 1
     h2 = Harness("hover50")
     h2.advance(0.05)
@@ -120,8 +120,8 @@ def test_request_message_and_capabilities():
     assert h.of(msgs, "COMMAND_ACK")[0].result == MAV.MAV_RESULT_ACCEPTED
     av = h.of(msgs, "AUTOPILOT_VERSION")[0]
     assert av.capabilities & MAV.MAV_PROTOCOL_CAPABILITY_MISSION_INT and av.capabilities == CAPABILITIES
-    h.send(h.command(MAV.MAV_CMD_REQUEST_MESSAGE, 12345))  # no such message
-    assert h.of(h.take(), "COMMAND_ACK")[0].result == MAV.MAV_RESULT_UNSUPPORTED
+    h.send(h.command(MAV.MAV_CMD_REQUEST_MESSAGE, 12345))  # no such message: FAILED, as ArduCopter answers
+    assert h.of(h.take(), "COMMAND_ACK")[0].result == MAV.MAV_RESULT_FAILED
 
 
 def test_available_modes_one_by_one_and_all():

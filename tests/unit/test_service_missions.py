@@ -28,16 +28,22 @@ def test_mission_upload_download_and_home_slot():
     assert h.of(h.take(), "MISSION_ACK")[0].type == MAV.MAV_MISSION_INVALID_SEQUENCE
 
 
-def test_upload_out_of_order_item_is_re_requested():
+def test_upload_out_of_order_item_is_answered_invalid_sequence_and_the_transfer_goes_on():
+    # ArduCopter's MissionItemProtocol, measured: an item that is not the one asked for gets
+    # MISSION_ACK INVALID_SEQUENCE, and the vehicle waits for the right one (asked again each second).
     h = Harness()
     h.send(MAV.MAVLink_mission_count_message(1, 1, 2, 0))
     h.take()
     h.send(_item(1))
-    assert h.of(h.take(), "MISSION_REQUEST_INT")[0].seq == 0
+    msgs = h.take()
+    assert [a.type for a in h.of(msgs, "MISSION_ACK")] == [MAV.MAV_MISSION_INVALID_SEQUENCE]
+    assert not h.of(msgs, "MISSION_REQUEST")
     h.send(_item(0))
-    h.send(_item(0))  # a duplicate of what we have: ask for 1 again
-    reqs = h.of(h.take(), "MISSION_REQUEST_INT")
-    assert [r.seq for r in reqs] == [1, 1]
+    assert [r.seq for r in h.of(h.take(), "MISSION_REQUEST")] == [1]
+    h.send(_item(0))  # a duplicate of what we have
+    assert [a.type for a in h.of(h.take(), "MISSION_ACK")] == [MAV.MAV_MISSION_INVALID_SEQUENCE]
+    h.send(_item(1))
+    assert [a.type for a in h.of(h.take(), "MISSION_ACK")] == [MAV.MAV_MISSION_ACCEPTED]
 
 
 def test_upload_timeout_retries_then_gives_up_and_keeps_the_old_mission():
@@ -48,11 +54,11 @@ def test_upload_timeout_retries_then_gives_up_and_keeps_the_old_mission():
     h.take()
     h.send(_item(0))
     h.take()
-    h.advance(1.6 * (RETRIES + 1), flush_every_s=0.05)  # the client vanished
+    h.advance(1.1 * (RETRIES + 1), flush_every_s=0.05)  # the client vanished: a request a second, 8 s
     msgs = h.take()
-    assert len(h.of(msgs, "MISSION_REQUEST_INT")) == RETRIES
+    assert len(h.of(msgs, "MISSION_REQUEST")) == RETRIES
     assert h.of(msgs, "MISSION_ACK")[0].type == MAV.MAV_MISSION_OPERATION_CANCELLED
-    assert any("old mission kept" in s.text for s in h.of(msgs, "STATUSTEXT"))
+    assert any(s.text == "Mission upload timeout" for s in h.of(msgs, "STATUSTEXT"))   # ArduCopter's words
     assert h.sim.autopilot.mission.items == old
 
 
@@ -96,10 +102,10 @@ def test_a_partial_write_replaces_only_its_items():
     h = Harness()
     _upload(h, [_item(0), _item(1, alt=20.0), _item(2, alt=30.0), _item(3, alt=40.0)])
     h.send(MAV.MAVLink_mission_write_partial_list_message(1, 1, 1, 2, 0))
-    req = h.of(h.take(), "MISSION_REQUEST_INT")
+    req = h.of(h.take(), "MISSION_REQUEST")
     assert [r.seq for r in req] == [1]
     h.send(_item(1, alt=21.0))
-    assert [r.seq for r in h.of(h.take(), "MISSION_REQUEST_INT")] == [2]
+    assert [r.seq for r in h.of(h.take(), "MISSION_REQUEST")] == [2]
     h.send(_item(2, alt=31.0))
     assert h.of(h.take(), "MISSION_ACK")[0].type == MAV.MAV_MISSION_ACCEPTED
     assert [i.z for i in h.sim.autopilot.mission.items] == [20.0, 21.0, 31.0, 40.0]

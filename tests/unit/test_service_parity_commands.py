@@ -45,7 +45,7 @@ def test_a_servo_on_the_launcher_channel_fires_the_launch_and_shows_in_servo_out
     h.advance(0.2)
     assert _ack(h, MAV.MAV_CMD_DO_SET_SERVO, 10, 1900)[0] == 0  # another output: nothing happens
     assert h.sim.rocket_loaded
-    assert _ack(h, MAV.MAV_CMD_DO_SET_SERVO, 2, 1900)[0] == MAV.MAV_RESULT_DENIED  # SERVO2 is a motor
+    assert _ack(h, MAV.MAV_CMD_DO_SET_SERVO, 2, 1900)[0] == MAV.MAV_RESULT_FAILED  # SERVO2 is a motor
     assert _ack(h, MAV.MAV_CMD_DO_SET_SERVO, 9, 1900)[0] == 0
     h.advance(0.1)
     assert not h.sim.rocket_loaded and h.sim.launch_monitor.report.rocket_speed_mps == 60.0  # LNCH_VEL
@@ -78,21 +78,20 @@ def test_motor_test_spins_one_motor_on_the_ground_only():
     assert _ack(hover, MAV.MAV_CMD_DO_MOTOR_TEST, 1, 0, 30, 2, 1)[0] == MAV.MAV_RESULT_TEMPORARILY_REJECTED
 
 
-def test_change_altitude_in_guided_and_hostile_reposition_altitudes():
+def test_hostile_reposition_altitudes_and_no_change_altitude_command():
     h = Harness("hover50")
-    assert _ack(h, MAV.MAV_CMD_DO_CHANGE_ALTITUDE, 60, MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT)[0] == 0
-    h.advance(10.0)
-    assert -h.sim.state.pos_ned_m[2] == pytest.approx(60.0, abs=0.5)
+    # ArduCopter 4.7 has no MAV_CMD_DO_CHANGE_ALTITUDE (UNSUPPORTED, measured), nor has this vehicle.
+    assert _ack(h, MAV.MAV_CMD_DO_CHANGE_ALTITUDE, 60, MAV.MAV_FRAME_GLOBAL_RELATIVE_ALT)[0] == \
+        MAV.MAV_RESULT_UNSUPPORTED
     result, msgs = _ack(h, MAV.MAV_CMD_DO_REPOSITION, -1, 1, 0, 0, 0, 0, 1e38)
     assert result == MAV.MAV_RESULT_DENIED
     assert "outside 0..1000 m" in "".join(t.text for t in h.of(msgs, "STATUSTEXT"))
 
 
-def test_protocol_version_and_fence_enable():
+def test_protocol_version_is_unsupported_as_on_arducopter_and_fence_enable():
     h = Harness()
     result, msgs = _ack(h, MAV.MAV_CMD_REQUEST_PROTOCOL_VERSION, 1)
-    pv = h.of(msgs, "PROTOCOL_VERSION")[0]
-    assert result == 0 and (pv.version, pv.min_version, pv.max_version) == (200, 100, 200)
+    assert result == MAV.MAV_RESULT_UNSUPPORTED and not h.of(msgs, "UNKNOWN_300")
     assert _ack(h, MAV.MAV_CMD_DO_FENCE_ENABLE, 1)[0] == 0 and h.sim.params.get("FENCE_ENABLE") == 1
     h.send(h.command(MAV.MAV_CMD_REQUEST_MESSAGE, MAV.MAVLINK_MSG_ID_SYS_STATUS))
     st = h.of(h.take(), "SYS_STATUS")[0]

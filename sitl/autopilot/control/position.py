@@ -42,7 +42,7 @@ PARAMS = (
     ParamDef("PSC_VELZ_I", 2.0, 0.0, 15.0, "1/s^2", "Vertical velocity loop integral gain"),
     ParamDef("WPNAV_ACCEL", 250, 50, 500, "cm/s/s", "Horizontal acceleration of waypoint navigation"),
     ParamDef("WPNAV_ACCEL_Z", 100, 50, 500, "cm/s/s", "Vertical acceleration of waypoint navigation"),
-    ParamDef("WPNAV_SPEED", 500, 20, 2000, "cm/s", "Horizontal speed of waypoint navigation"),
+    ParamDef("WPNAV_SPEED", 1000, 20, 2000, "cm/s", "Horizontal speed of waypoint navigation"),
     ParamDef("WPNAV_SPEED_UP", 250, 10, 1000, "cm/s", "Climb speed of waypoint navigation"),
     ParamDef("WPNAV_SPEED_DN", 150, 10, 500, "cm/s", "Descent speed of waypoint navigation"),
 )

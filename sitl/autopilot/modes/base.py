@@ -61,7 +61,7 @@ PARAMS = (
     ParamDef("PILOT_SPEED_DN", 0, 0, 500, "cm/s", "Descent rate at zero throttle stick (0: PILOT_SPEED_UP)",
              ptype=INT16),
     ParamDef("PILOT_TKOFF_ALT", 0, 0, 1000, "cm", "Pilot takeoff height (read by QGC's takeoff button)"),
-    ParamDef("PILOT_Y_RATE", 90, 10, 360, "deg/s", "Yaw rate at full yaw stick"),
+    ParamDef("PILOT_Y_RATE", 202.5, 1, 500, "deg/s", "Yaw rate at full yaw stick"),
 )
 
 #: Throttle-stick dead band around the middle (fraction of full travel).

@@ -70,6 +70,18 @@ params:
   # turns this 0.06 kg·m² airframe 180 deg in 4.5 s instead of 3.6 s.
   ATC_RAT_YAW_P: 0.3
   ATC_RAT_YAW_I: 0.02
+  # The 6S 10 Ah pack (BATT_CAPACITY is taken from battery: below): warn at 3.5 V a cell or
+  # 1.5 Ah left and come home, land at 3.3 V a cell or 0.5 Ah.
+  BATT_LOW_VOLT: 21.0
+  BATT_LOW_MAH: 1500
+  BATT_FS_LOW_ACT: 2
+  BATT_CRT_VOLT: 19.8
+  BATT_CRT_MAH: 500
+  BATT_FS_CRT_ACT: 1
+  # A 5 kg vehicle with a rocket under it flies its missions at 5 m/s (ArduCopter's default 10).
+  WPNAV_SPEED: 500
+  # Return home when the ground station's heartbeat stops (ArduCopter's default is off).
+  FS_GCS_ENABLE: 1
 
 environment:
   gravity_mps2: 9.81              # Table 2

@@ -110,6 +110,9 @@ def ekf_status_report(ctx: Context) -> Any:
 
 
 def fence_status(ctx: Context) -> Any:
+    """FENCE_STATUS, while a fence is enabled (ArduCopter sends none otherwise: measured)."""
+    if not ctx.vehicle.fence_flags()[1]:
+        return []
     breached, count, kinds, last_ms = ctx.vehicle.fence_status()
     if kinds & 8:
         kind = M.FENCE_BREACH_MINALT

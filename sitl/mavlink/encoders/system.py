@@ -1,9 +1,8 @@
 """System messages: home, time, identity and capabilities, the modes, and the energy values.
 
-AUTOPILOT_VERSION reports what ArduPilot reports (MISSION_INT, COMMAND_INT,
-MAVLINK2, PARAM_FLOAT, the SET_POSITION_TARGET messages, FENCE and RALLY,
-PARAM_ENCODE_C_CAST, FTP): what QGC and MAVSDK check before they use a
-protocol.  AVAILABLE_MODES lists the flight modes flown here with their
+AUTOPILOT_VERSION reports what ArduCopter 4.7 reports (measured) of what this vehicle does
+(MISSION_FLOAT and _INT, COMMAND_INT, MAVLINK2, PARAM_FLOAT, the SET_POSITION_TARGET messages,
+FENCE and RALLY, FTP): what QGC and MAVSDK check before they use a protocol.  AVAILABLE_MODES lists the flight modes flown here with their
 ArduCopter numbers and, where one exists, the standard mode they are.
 
 Energy goes out as NAMED_VALUE_FLOAT, readable without a dialect
@@ -28,12 +27,15 @@ from sitl.mavlink.encoders.fields import deg_e7, i32
 from sitl.mavlink.services.base import Context
 from sitl.physics.energy import Energy
 
-CAPABILITIES = (M.MAV_PROTOCOL_CAPABILITY_MISSION_INT | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
-                | M.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | M.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
-                | M.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
+# ArduCopter 4.7's bits (measured), less those of what we do not do (compass calibration, flight
+# termination, SET_ATTITUDE_TARGET, terrain).  It does not set PARAM_ENCODE_C_CAST although it
+# C-casts its integers into PARAM_VALUE's float, and neither do we: clients know ArduPilot does.
+CAPABILITIES = (M.MAV_PROTOCOL_CAPABILITY_MISSION_FLOAT | M.MAV_PROTOCOL_CAPABILITY_PARAM_FLOAT
+                | M.MAV_PROTOCOL_CAPABILITY_MISSION_INT | M.MAV_PROTOCOL_CAPABILITY_COMMAND_INT
+                | M.MAV_PROTOCOL_CAPABILITY_MAVLINK2 | M.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_LOCAL_NED
                 | M.MAV_PROTOCOL_CAPABILITY_SET_POSITION_TARGET_GLOBAL_INT
                 | M.MAV_PROTOCOL_CAPABILITY_MISSION_FENCE | M.MAV_PROTOCOL_CAPABILITY_MISSION_RALLY
-                | M.MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST | M.MAV_PROTOCOL_CAPABILITY_FTP)
+                | M.MAV_PROTOCOL_CAPABILITY_FTP)
 #: 4.6.0, official (the major.minor.patch.type bytes QGC decodes).
 FLIGHT_SW_VERSION = 0x040600FF
 ENERGY_ID = M.MAVLINK_MSG_ID_NAMED_VALUE_FLOAT
@@ -92,7 +94,3 @@ def available_modes(index: int) -> list[Any]:
                              int(modes[i - 1]), 0, modes[i - 1].name.encode("ascii").ljust(35, b"\0"))
             for i in chosen]
 
-
-def protocol_version_message() -> Any:
-    """PROTOCOL_VERSION: MAVLink 2 (200), down to MAVLink 1 (100); no hashes to compare."""
-    return X.ProtocolVersion(200, 100, 200, [0] * 8, [0] * 8)

@@ -36,7 +36,7 @@ from sitl.autopilot.outcome import Outcome, Result
 from sitl.core.geo import GeoPoint
 from sitl.core.wire import AMSL_FRAMES, RELATIVE_FRAMES, unset
 from sitl.mavlink.dialect import MAV, MAV_CMD_LAUNCH, MAV_CMD_RESET
-from sitl.mavlink.encoders.system import available_modes, protocol_version_message
+from sitl.mavlink.encoders.system import available_modes
 from sitl.mavlink.extra_messages import MSG_ID_AVAILABLE_MODES
 from sitl.mavlink.services.base import (
     REPLY,
@@ -127,12 +127,10 @@ class CommandService(Service):
             MAV.MAV_CMD_DO_SET_ROI_LOCATION: self._roi_location,
             MAV.MAV_CMD_DO_SET_ROI: self._roi_location,
             MAV.MAV_CMD_DO_SET_ROI_NONE: lambda r, i, c: (c.commands.set_roi(None), []),
-            MAV.MAV_CMD_DO_CHANGE_ALTITUDE: self._change_altitude,
             MAV.MAV_CMD_DO_SET_SERVO: self._set_servo,
             MAV.MAV_CMD_DO_SET_RELAY: self._set_relay,
             MAV.MAV_CMD_DO_MOTOR_TEST: self._motor_test,
             MAV.MAV_CMD_DO_FENCE_ENABLE: self._fence_enable,
-            MAV.MAV_CMD_REQUEST_PROTOCOL_VERSION: self._protocol_version,
             MAV.MAV_CMD_INJECT_FAILURE: self._inject_failure,
             MAV_CMD_LAUNCH: self._launch,
             MAV_CMD_RESET: self._reset,
@@ -206,7 +204,8 @@ class CommandService(Service):
             return ap.arm(force), []
         if r.p[0] == 0.0:
             return ap.disarm(force), []
-        return Outcome(Result.DENIED, f"arm/disarm: param1 must be 0 or 1, got {r.p[0]}"), []
+        # ArduCopter: UNSUPPORTED for any other param1.
+        return Outcome(Result.UNSUPPORTED, f"arm/disarm: param1 must be 0 or 1, got {r.p[0]}"), []
 
     def _set_mode(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         base, custom = r.p[0], r.p[1]
@@ -216,7 +215,9 @@ class CommandService(Service):
             return Outcome(Result.DENIED, "DO_SET_MODE: only custom (ArduCopter) modes are supported"), []
         if custom != int(custom):
             return Outcome(Result.DENIED, f"DO_SET_MODE: mode {custom} is not a whole number"), []
-        return ctx.commands.set_mode(int(custom)), []
+        out = ctx.commands.set_mode(int(custom))
+        # ArduCopter answers FAILED for a mode it does not have ("No such mode").
+        return (Outcome(Result.FAILED, out.reason) if out.result is Result.DENIED else out), []
 
     def _takeoff(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         veh = ctx.vehicle
@@ -266,8 +267,12 @@ class CommandService(Service):
 
     def _change_speed(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         speed = r.p[1]
-        if math.isfinite(speed) and speed < 0:  # -1: no change
-            return Outcome(Result.ACCEPTED), []
+        if math.isfinite(speed) and speed < 0:
+            # -1 (and ArduCopter takes only that): no change; any other negative speed is DENIED.
+            return Outcome(Result.ACCEPTED if speed == -1.0 else Result.DENIED,
+                           "" if speed == -1.0 else f"DO_CHANGE_SPEED: {speed:g} m/s"), []
+        if not ctx.vehicle.armed:
+            return Outcome(Result.FAILED, "DO_CHANGE_SPEED: not armed"), []   # as ArduCopter
         return ctx.commands.set_nav_speed(speed), []
 
     def _set_home(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
@@ -307,7 +312,8 @@ class CommandService(Service):
             return Outcome(Result.ACCEPTED), [Out(m, REPLY) for m in msgs]
         msgs = self.telemetry.encode(int(msg_id), ctx)
         if msgs is None:
-            return Outcome(Result.UNSUPPORTED), []
+            # ArduCopter: FAILED ("No ap_message for mavlink id"), COMPONENT_METADATA and _INFORMATION too.
+            return Outcome(Result.FAILED), []
         return Outcome(Result.ACCEPTED), [Out(m, REPLY) for m in msgs]
 
     def _set_interval(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
@@ -315,7 +321,7 @@ class CommandService(Service):
         if not (math.isfinite(msg_id) and math.isfinite(interval)) or msg_id != int(msg_id):
             return Outcome(Result.DENIED, "SET_MESSAGE_INTERVAL: parameters not valid"), []
         if not self.telemetry.set_interval(inb.link, int(msg_id), interval):
-            return Outcome(Result.UNSUPPORTED), []
+            return Outcome(Result.DENIED), []   # ArduCopter, for a message it does not send
         return Outcome(Result.ACCEPTED), []
 
     def _get_interval(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
@@ -355,19 +361,11 @@ class CommandService(Service):
         down = -(alt - veh.local.home.alt_m) if r.is_int and r.frame in AMSL_FRAMES else veh.home_ned_m[2] - alt
         return ctx.commands.set_roi((n, e, down)), []
 
-    def _change_altitude(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
-        alt, frame = r.p[0], r.p[1]
-        veh = ctx.vehicle
-        if frame in AMSL_FRAMES and math.isfinite(alt):
-            alt -= veh.local.home.alt_m - veh.home_ned_m[2]
-        elif not (frame in RELATIVE_FRAMES or frame == 0.0):
-            return Outcome(Result.UNSUPPORTED_FRAME, f"DO_CHANGE_ALTITUDE: frame {frame:g} not supported"), []
-        return ctx.commands.change_altitude(alt), []
-
     def _set_servo(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         if not (math.isfinite(r.p[0]) and r.p[0] == int(r.p[0])):
             return Outcome(Result.DENIED, f"DO_SET_SERVO: bad channel {r.p[0]}"), []
-        return ctx.commands.set_servo(int(r.p[0]), r.p[1]), []
+        out = ctx.commands.set_servo(int(r.p[0]), r.p[1])
+        return (Outcome(Result.FAILED, out.reason) if out.result is Result.DENIED else out), []  # as ArduCopter
 
     def _set_relay(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         if not (math.isfinite(r.p[0]) and r.p[0] == int(r.p[0])) or r.p[1] not in (0.0, 1.0):
@@ -397,9 +395,6 @@ class CommandService(Service):
             ctx.params.set(name, value)
         text = "Failure injected: " + ", ".join(f"{n}={v:g}" for n, v in changes.items())
         return Outcome(Result.ACCEPTED), say(MAV.MAV_SEVERITY_WARNING, text)
-
-    def _protocol_version(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
-        return Outcome(Result.ACCEPTED), [Out(protocol_version_message(), REPLY)]
 
     def _launch(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         overrides = launch_overrides(r.p[1], r.p[2], r.p[3], r.p[4])

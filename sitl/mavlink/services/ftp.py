@@ -137,10 +137,8 @@ class VirtualFiles:
         files = self._files(ctx)
         p = path.rstrip("/") or "/"
         if p in ("/", ""):
-            dirs = sorted({n.split("/", 1)[0] for n in files if n.startswith("@")})
-            out = [f"D{d}" for d in dirs]
-            out += [f"F{n[1:]}\t{len(files[n](''))}" for n in sorted(files) if n.startswith("/")]
-            return out
+            # ArduPilot does not list its virtual directories (@PARAM, @SYS) at the root (measured).
+            return [f"F{n[1:]}\t{len(files[n](''))}" for n in sorted(files) if n.startswith("/")]
         prefix = p + "/"
         inside = [n for n in files if n.startswith(prefix)]
         if not inside:

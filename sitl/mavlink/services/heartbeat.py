@@ -1,7 +1,8 @@
 """HEARTBEAT out at 1 Hz on every link; ground-station heartbeats in, for the failsafe.
 
 Fields, as ArduCopter fills them: QUADROTOR, ARDUPILOTMEGA, ``base_mode`` =
-CUSTOM_MODE_ENABLED (+ SAFETY_ARMED when armed), ``custom_mode`` = the
+CUSTOM_MODE_ENABLED | STABILIZE | MANUAL_INPUT (| GUIDED in the navigating modes, + SAFETY_ARMED when
+armed), ``custom_mode`` = the
 ArduCopter mode number, ``system_status`` STANDBY on the ground and ACTIVE in
 the air (QGC decides "flying" from it), CRITICAL during a failsafe, EMERGENCY
 once the physics has stopped.
@@ -11,17 +12,25 @@ from __future__ import annotations
 
 from typing import Any
 
+from sitl.autopilot.modes import ModeId
 from sitl.mavlink.dialect import MAV, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_TYPE_QUADROTOR
 from sitl.mavlink.services.base import Context, Inbound, Out, Service
 
 PERIOD_US = 1_000_000
+#: the modes in which ArduCopter sets MAV_MODE_FLAG_GUIDED_ENABLED (of those flown here)
+GUIDED_FLAG_MODES = frozenset({ModeId.AUTO, ModeId.RTL, ModeId.LOITER, ModeId.GUIDED, ModeId.POSHOLD, ModeId.BRAKE})
 
 
 def heartbeat_message(ctx: Context) -> Any:
     """The vehicle's HEARTBEAT now."""
     v = ctx.vehicle
     armed = v.armed
-    base = MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | (MAV.MAV_MODE_FLAG_SAFETY_ARMED if armed else 0)
+    # As ArduCopter's GCS_MAVLINK_Copter::base_mode: STABILIZE, MANUAL_INPUT and CUSTOM_MODE always,
+    # GUIDED in the modes that navigate (81 in STABILIZE, 89 in GUIDED; + 128 armed: measured).
+    base = (MAV.MAV_MODE_FLAG_CUSTOM_MODE_ENABLED | MAV.MAV_MODE_FLAG_STABILIZE_ENABLED
+            | MAV.MAV_MODE_FLAG_MANUAL_INPUT_ENABLED
+            | (MAV.MAV_MODE_FLAG_GUIDED_ENABLED if v.mode_id in GUIDED_FLAG_MODES else 0)
+            | (MAV.MAV_MODE_FLAG_SAFETY_ARMED if armed else 0))
     if not v.running:
         status = MAV.MAV_STATE_EMERGENCY
     elif v.failsafe_active and armed:

@@ -3,10 +3,14 @@
 One store per mission type (0 mission, 1 fence, 2 rally), behind the vehicle's
 mission port (:class:`~sitl.runtime.ports.MissionPort`).  An upload is a state machine:
 
-    MISSION_COUNT → MISSION_REQUEST_INT(0) → MISSION_ITEM_INT(0) → ... → MISSION_ACK
+    MISSION_COUNT → MISSION_REQUEST(0) → MISSION_ITEM_INT(0) → ... → MISSION_ACK
 
-re-requesting the expected item on a timeout (1.5 s, 5 retries) or when an item
-arrives out of order; a duplicate MISSION_COUNT from the same peer restarts it.
+as ArduCopter does it (its ``MissionItemProtocol``, measured against ArduCopter 4.7): the requests
+are MISSION_REQUEST, not _INT; an item out of order is answered MISSION_ACK INVALID_SEQUENCE and
+the transfer goes on; the expected item is asked for again every second, and 8 s without one
+ends the upload with OPERATION_CANCELLED and "Mission upload timeout"; a fence or rally item
+that is not a fence or rally command ends it with UNSUPPORTED.  A duplicate MISSION_COUNT from
+the same peer restarts it.
 The stored mission is replaced only when the last item arrived and was valid;
 any error ends the transfer with a MISSION_ACK result and leaves the old
 mission in place.  Downloads answer any requested seq in any order and time out
@@ -35,8 +39,8 @@ from sitl.mavlink.services.base import (
     targets_us,
 )
 
-TIMEOUT_US = 1_500_000
-RETRIES = 5
+TIMEOUT_US = 1_000_000
+RETRIES = 7
 DOWNLOAD_IDLE_US = 3_000_000
 COMPLETED_MEMORY_US = 5_000_000
 MAX_ITEMS = 1000
@@ -73,8 +77,20 @@ class Download:
     deadline_us: int = 0
 
 
-def validate_item(item: MissionItem) -> int | None:
+#: the commands a fence or a rally list may hold (ArduPilot converts nothing else: UNSUPPORTED)
+TYPE_COMMANDS = {MAV.MAV_MISSION_TYPE_FENCE: {MAV.MAV_CMD_NAV_FENCE_RETURN_POINT,
+                                              MAV.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_INCLUSION,
+                                              MAV.MAV_CMD_NAV_FENCE_POLYGON_VERTEX_EXCLUSION,
+                                              MAV.MAV_CMD_NAV_FENCE_CIRCLE_INCLUSION,
+                                              MAV.MAV_CMD_NAV_FENCE_CIRCLE_EXCLUSION},
+                 MAV.MAV_MISSION_TYPE_RALLY: {MAV.MAV_CMD_NAV_RALLY_POINT}}
+
+
+def validate_item(item: MissionItem, mission_type: int = 0) -> int | None:
     """The MAV_MISSION_RESULT for a bad item, or None when it is acceptable."""
+    allowed = TYPE_COMMANDS.get(mission_type)
+    if allowed is not None and item.command not in allowed:
+        return MAV.MAV_MISSION_UNSUPPORTED
     if item.frame not in KNOWN_FRAMES:
         return MAV.MAV_MISSION_UNSUPPORTED_FRAME
     for i, p in enumerate((item.param1, item.param2, item.param3, item.param4)):
@@ -110,8 +126,8 @@ class MissionService(Service):
 
     @staticmethod
     def _request(up: Upload, seq: int) -> Out:
-        return Out(MAV.MAVLink_mission_request_int_message(up.partner[0], up.partner[1], seq,
-                                                           up.mission_type), up.dest)
+        return Out(MAV.MAVLink_mission_request_message(up.partner[0], up.partner[1], seq,
+                                                       up.mission_type), up.dest)
 
     def _fail(self, ctx: Context, up: Upload, result: int, why: str) -> list[Out]:
         self.upload = None
@@ -156,10 +172,10 @@ class MissionService(Service):
             return []  # not in a transfer with this peer: nothing to answer (stray or late item)
         expected = up.next_seq
         if m.seq != expected:
-            # Out of order or a duplicate: ask again for the one we need.
-            return [self._request(up, expected)]
+            # Out of order or a duplicate: ArduCopter says so and waits for the one it asked for.
+            return [self._ack(up.dest, partner, MAV.MAV_MISSION_INVALID_SEQUENCE, mtype)]
         item = item_from_message(m, is_int)
-        bad = validate_item(item)
+        bad = validate_item(item, up.mission_type)
         if bad is not None:
             return self._fail(ctx, up, bad, f"item {m.seq} rejected (MAV_MISSION_RESULT {bad})")
         up.items.append(item)
@@ -292,7 +308,7 @@ class MissionService(Service):
                 self.upload = None
                 self.failed_uploads += 1
                 out.append(self._ack(up.dest, up.partner, MAV.MAV_MISSION_OPERATION_CANCELLED, up.mission_type))
-                out += say(Severity.WARNING, "Mission upload timed out; old mission kept", up.dest)
+                out += say(Severity.WARNING, "Mission upload timeout", up.dest)   # ArduCopter's words
             else:
                 up.retries += 1
                 up.deadline_us = ctx.link_us + TIMEOUT_US

@@ -4,8 +4,8 @@ Every owner's parameters (autopilot, launcher, simulator) are served as one set
 (:class:`~sitl.core.params.ParamRegistry`).  The set and its index order are
 fixed when the vehicle starts (MAVSDK's "parameters invariant").  Each value goes
 with its own type (INT8, INT16, INT32 or REAL32, as ArduPilot's AP_Param types),
-integers C-cast into the float field (MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST),
-the encoding MAVSDK and QGC expect from ArduPilot.  A PARAM_SET
+integers C-cast into the float field, the encoding MAVSDK and QGC expect from ArduPilot
+(which, like this vehicle, does not announce it with MAV_PROTOCOL_CAPABILITY_PARAM_ENCODE_C_CAST).  A PARAM_SET
 that fails (unknown value range, NaN) is answered with the *current* value and
 a STATUSTEXT saying why: nothing changes, nothing is lost.
 """

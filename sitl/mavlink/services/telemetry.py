@@ -41,24 +41,23 @@ DEFAULT_RATES_HZ: dict[int, float] = {
 }
 
 #: REQUEST_DATA_STREAM groups → messages: ArduCopter's stream tables (GCS_MAVLink_Parameters.cpp),
-#: with our HIGHRES_IMU, ATTITUDE_QUATERNION, EXTENDED_SYS_STATE, HOME_POSITION and energy added.
+#: held against ArduCopter 4.7 by the parity run, of what this vehicle sends, and our energy values.
+#: Our other messages (HIGHRES_IMU, ATTITUDE_QUATERNION, EXTENDED_SYS_STATE, HOME_POSITION,
+#: SIM_STATE) are in no group, as in ArduCopter: a group request leaves them at their own rates.
 STREAM_GROUPS: dict[int, tuple[int, ...]] = {
     M.MAV_DATA_STREAM_RAW_SENSORS: (M.MAVLINK_MSG_ID_RAW_IMU, M.MAVLINK_MSG_ID_SCALED_IMU2,
-                                    M.MAVLINK_MSG_ID_SCALED_PRESSURE, M.MAVLINK_MSG_ID_HIGHRES_IMU),
+                                    M.MAVLINK_MSG_ID_SCALED_PRESSURE),
     M.MAV_DATA_STREAM_EXTENDED_STATUS: (M.MAVLINK_MSG_ID_SYS_STATUS, M.MAVLINK_MSG_ID_POWER_STATUS,
                                         M.MAVLINK_MSG_ID_MEMINFO, M.MAVLINK_MSG_ID_MISSION_CURRENT,
                                         M.MAVLINK_MSG_ID_GPS_RAW_INT, M.MAVLINK_MSG_ID_NAV_CONTROLLER_OUTPUT,
-                                        M.MAVLINK_MSG_ID_FENCE_STATUS, M.MAVLINK_MSG_ID_POSITION_TARGET_GLOBAL_INT,
-                                        M.MAVLINK_MSG_ID_EXTENDED_SYS_STATE),
+                                        M.MAVLINK_MSG_ID_FENCE_STATUS, M.MAVLINK_MSG_ID_POSITION_TARGET_GLOBAL_INT),
     M.MAV_DATA_STREAM_POSITION: (M.MAVLINK_MSG_ID_GLOBAL_POSITION_INT, M.MAVLINK_MSG_ID_LOCAL_POSITION_NED),
     M.MAV_DATA_STREAM_RC_CHANNELS: (M.MAVLINK_MSG_ID_SERVO_OUTPUT_RAW, M.MAVLINK_MSG_ID_RC_CHANNELS),
-    M.MAV_DATA_STREAM_EXTRA1: (M.MAVLINK_MSG_ID_ATTITUDE, M.MAVLINK_MSG_ID_ATTITUDE_QUATERNION,
-                               M.MAVLINK_MSG_ID_SIMSTATE, M.MAVLINK_MSG_ID_SIM_STATE, M.MAVLINK_MSG_ID_AHRS2),
+    M.MAV_DATA_STREAM_EXTRA1: (M.MAVLINK_MSG_ID_ATTITUDE, M.MAVLINK_MSG_ID_SIMSTATE, M.MAVLINK_MSG_ID_AHRS2),
     M.MAV_DATA_STREAM_EXTRA2: (M.MAVLINK_MSG_ID_VFR_HUD,),
     M.MAV_DATA_STREAM_EXTRA3: (M.MAVLINK_MSG_ID_AHRS, M.MAVLINK_MSG_ID_WIND, M.MAVLINK_MSG_ID_SYSTEM_TIME,
                                M.MAVLINK_MSG_ID_BATTERY_STATUS,
-                               M.MAVLINK_MSG_ID_EKF_STATUS_REPORT, M.MAVLINK_MSG_ID_VIBRATION,
-                               M.MAVLINK_MSG_ID_HOME_POSITION, ENERGY_ID),
+                               M.MAVLINK_MSG_ID_EKF_STATUS_REPORT, M.MAVLINK_MSG_ID_VIBRATION, ENERGY_ID),
 }
 
 
@@ -123,11 +122,15 @@ class TelemetryService(Service):
         m = inb.msg
         if m.target_system not in (0, ctx.sysid):
             return []
+        rate = m.req_message_rate if m.start_stop else 0
         if m.req_stream_id == M.MAV_DATA_STREAM_ALL:
             ids = [i for group in STREAM_GROUPS.values() for i in group]
+            if rate <= 0:
+                # Everything off, as on ArduCopter: our own unasked streams too (measured: it then
+                # sends nothing but its heartbeat).
+                ids += [i for i in DEFAULT_RATES_HZ if i not in ids]
         else:
             ids = list(STREAM_GROUPS.get(m.req_stream_id, ()))
-        rate = m.req_message_rate if m.start_stop else 0
         for mid in ids:
             self.set_interval(inb.link, mid, 1e6 / rate if rate > 0 else -1)
         return []
