@@ -97,7 +97,7 @@ def test_fence_enable_and_a_breach_triggers_rtl(flying):
     mp.expect("fence enabled")  # MAVProxy reads it from SYS_STATUS's geofence bits
     _take_off(mp, 40)
     mp.expect("Fence breached: alt max, RTL", timeout_s=30)
-    mp.expect("RTL>")
+    mp.expect("Mode RTL")   # MAVProxy's own line when the heartbeat's mode changes
     status = obs.recv("FENCE_STATUS", 3.0, lambda m: m.breach_count > 0)
     assert status is not None and status.breach_type == MAV.FENCE_BREACH_MAXALT
 

@@ -104,9 +104,10 @@ def test_qgc_initial_connect_completes_without_a_popup(simulator):
             names.append(c.recv("AVAILABLE_MODES", 1.0).mode_name)
         assert {"GUIDED", "AUTO", "LOITER", "RTL", "LAND"} <= set(names)
 
-        # State 2: component metadata refused at once: QGC uses its built-in metadata.
+        # State 2: component metadata refused at once (FAILED, as ArduCopter 4.7 answers, measured):
+        # QGC uses its built-in metadata.
         for msg_id in (397, 395):  # COMPONENT_METADATA, COMPONENT_INFORMATION
-            assert _command(c, MAV.MAV_CMD_REQUEST_MESSAGE, msg_id) == MAV.MAV_RESULT_UNSUPPORTED
+            assert _command(c, MAV.MAV_CMD_REQUEST_MESSAGE, msg_id) == MAV.MAV_RESULT_FAILED
 
         # State 3: the parameters over FTP; every parameter the setup pages read exists, set up.
         entries, total = param_pack.unpack(_download_params(c))

@@ -19,7 +19,7 @@ pytestmark = pytest.mark.e2e
 
 RATES_HZ = {"SERVO_OUTPUT_RAW": 2, "RC_CHANNELS": 2, "NAV_CONTROLLER_OUTPUT": 2, "POSITION_TARGET_GLOBAL_INT": 2,
             "RAW_IMU": 2, "SCALED_IMU2": 2, "SCALED_PRESSURE": 2, "AHRS": 1, "AHRS2": 2, "SIMSTATE": 2,
-            "EKF_STATUS_REPORT": 1, "VIBRATION": 1, "POWER_STATUS": 1, "MEMINFO": 1, "FENCE_STATUS": 1,
+            "EKF_STATUS_REPORT": 1, "VIBRATION": 1, "POWER_STATUS": 1, "MEMINFO": 1,
             "ATTITUDE": 10, "GLOBAL_POSITION_INT": 10}
 
 
@@ -37,6 +37,7 @@ def test_new_streams_flow_at_their_rates_with_physical_values(simulator):
     c = simulator("--scenario", "hover50", speedup="1")
     got = _collect(c, 4.0)
     counts = Counter({k: len(v) for k, v in got.items()})
+    assert counts["FENCE_STATUS"] == 0   # only while a fence is enabled, as ArduCopter
     for name, hz in RATES_HZ.items():
         assert 0.7 * hz * 4 <= counts[name] <= 1.3 * hz * 4 + 1, (name, counts[name])
 

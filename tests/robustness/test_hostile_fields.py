@@ -69,7 +69,7 @@ def test_wrong_targets_are_ignored(target):
 
 def test_out_of_range_enums(target):
     c = target.client
-    assert c.command(MAV.MAV_CMD_DO_SET_MODE, 1, 999) == MAV.MAV_RESULT_DENIED
+    assert c.command(MAV.MAV_CMD_DO_SET_MODE, 1, 999) == MAV.MAV_RESULT_FAILED   # as ArduCopter (measured)
     assert c.command(MAV.MAV_CMD_DO_SET_MODE, 0, 4) == MAV.MAV_RESULT_DENIED  # no custom-mode flag
     assert c.command(MAV.MAV_CMD_DO_REPOSITION, -1, 1, 0, 0, 0, 0, 60, use_int=True, frame=200) == 9
     c.conn.mav.mission_count_send(1, 1, 3, 77)

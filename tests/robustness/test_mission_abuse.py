@@ -39,17 +39,19 @@ def test_count_0_clears_then_reupload(target):
 
 
 def test_out_of_order_and_duplicate_items(target):
+    # As ArduCopter's MissionItemProtocol (measured): an item that is not the one asked for is answered
+    # MISSION_ACK INVALID_SEQUENCE, and the vehicle keeps waiting for the one it asked for.
     c = target.client
     c.conn.mav.mission_count_send(1, 1, 3, 0)
     assert c.recv("MISSION_REQUEST", 2.0).seq == 0
-    _send_item(target, 2)  # out of order: re-requested
-    assert c.recv("MISSION_REQUEST", 2.0).seq == 0
+    _send_item(target, 2)  # out of order
+    assert c.recv("MISSION_ACK", 2.0).type == MAV.MAV_MISSION_INVALID_SEQUENCE
     _send_item(target, 0)
-    assert c.recv("MISSION_REQUEST", 2.0).seq == 1
-    _send_item(target, 0)  # duplicate
-    assert c.recv("MISSION_REQUEST", 2.0).seq == 1
+    assert c.recv("MISSION_REQUEST", 2.0, lambda m: m.seq == 1) is not None
+    _send_item(target, 0)  # a duplicate
+    assert c.recv("MISSION_ACK", 2.0).type == MAV.MAV_MISSION_INVALID_SEQUENCE
     _send_item(target, 1)
-    _send_item(target, 1)
+    _send_item(target, 1)  # a duplicate again
     _send_item(target, 2)
     acks = []
     end = time.monotonic() + 2.0
@@ -57,7 +59,7 @@ def test_out_of_order_and_duplicate_items(target):
         m = c.recv(["MISSION_ACK", "MISSION_REQUEST"], 0.3)
         if m is not None and m.get_type() == "MISSION_ACK":
             acks.append(m.type)
-    assert acks == [MAV.MAV_MISSION_ACCEPTED]
+    assert acks == [MAV.MAV_MISSION_INVALID_SEQUENCE, MAV.MAV_MISSION_ACCEPTED]
     assert [s[0] for s in target.mission()] == [0, 1, 2]
     target.upload_reference_mission()
     target.check_healthy()
@@ -78,7 +80,7 @@ def test_client_vanishes_mid_upload(target):
     c.conn.mav.mission_count_send(1, 1, 5, 0)
     c.recv("MISSION_REQUEST", 2.0)
     _send_item(target, 0)
-    # Gone.  The vehicle re-requests item 1 five times, 1.5 s apart, then gives up.
+    # Gone.  The vehicle asks for item 1 again every second and gives up after 8 s, as ArduCopter.
     requests = 0
     ack = None
     end = time.monotonic() + 12.0
@@ -91,7 +93,7 @@ def test_client_vanishes_mid_upload(target):
         elif m.seq == 1:
             requests += 1
     assert ack is not None and ack.type == MAV.MAV_MISSION_OPERATION_CANCELLED
-    assert requests >= 5
+    assert requests >= 6
     target.check_healthy()  # the old mission stays
 
 
