@@ -40,7 +40,11 @@ from sitl.runtime.simulation import Simulation, SimulationStatus
 
 log = logging.getLogger(__name__)
 
-AFAP_POLL_STEPS = 5
+#: As fast as possible, the links are served at least every this many steps (20 ms simulated; a
+#: stream message due sooner still stops the batch at its time).  At 5 the link service cost more
+#: than the flight (sitl_rtf 57x against 127x at 20, one run), and a command waits at most 20 ms of
+#: simulated time, a fraction of a wall millisecond at these speeds.
+AFAP_POLL_STEPS = 20
 #: At real time (or a fixed speed-up) the loop wakes this often a wall second when no packet
 #: arrives (``sitl --wake-hz``): 10 or more delivers each 10 Hz stream message on its own.
 DEFAULT_WAKE_HZ = 5.0
