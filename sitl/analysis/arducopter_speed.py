@@ -66,7 +66,7 @@ def measure(kind: str, binary: Path, copter_parm: Path | None, sim_s: float = 60
         else:
             null = subprocess.Popen([sys.executable, "-c",
                                      "from sitl.backends.ardupilot_json import serve_null; "
-                                     f"serve_null('127.0.0.1', {json_port(instance)}, lambda: False)"])
+                                     f"serve_null('127.0.0.1', {json_port(instance)})"])
             time.sleep(0.5)
     else:
         raise ValueError(f"unknown kind {kind!r}")

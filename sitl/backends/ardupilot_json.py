@@ -38,7 +38,7 @@ import struct
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Callable
 
-from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR, pwm_to_throttle
+from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR, PWM_MAX, PWM_MIN
 from sitl.runtime.simulation import Simulation
 
 if TYPE_CHECKING:
@@ -83,7 +83,11 @@ def parse_servo_packet(data: bytes) -> ServoPacket | str:
 def motor_throttles(pwm_us: tuple[int, ...]) -> tuple[float, float, float, float]:
     """SERVO1-4 (ArduCopter's motors 1-4) → our four rotor throttles (0..1); 0 µs (unset) is off."""
     pwm = tuple(pwm_us[:4]) + (0,) * max(0, 4 - len(pwm_us))
-    return tuple(min(max(pwm_to_throttle(pwm[m]), 0.0), 1.0) for m in _MOTOR_OF_ROTOR)  # type: ignore[return-value]
+    # Written out (this runs every frame): pwm_to_throttle, clamped, onto _MOTOR_OF_ROTOR's rotors.
+    a, b, c, d = (pwm[m] for m in _MOTOR_OF_ROTOR)
+    lo, span = PWM_MIN, PWM_MAX - PWM_MIN
+    return (min(max((a - lo) / span, 0.0), 1.0), min(max((b - lo) / span, 0.0), 1.0),
+            min(max((c - lo) / span, 0.0), 1.0), min(max((d - lo) / span, 0.0), 1.0))
 
 
 #: for each of our rotors, the ArduCopter motor (SERVO, 0-based) that drives it
@@ -206,22 +210,21 @@ def serve(backend: JsonBackend, host: str, port: int, stop: Callable[[], bool],
                 side.poll()
             if sock not in ready:
                 continue
-            for _ in range(64):   # everything waiting, bounded
-                try:
-                    data, addr = sock.recvfrom(2048)
-                except (BlockingIOError, InterruptedError):
-                    break
-                except ConnectionRefusedError:
-                    continue
-                reply = backend.handle(data)
-                if reply is None:
-                    continue
-                try:
-                    sock.sendto(reply, addr)
-                except OSError as exc:
-                    log.debug("cannot answer %s: %s", addr, exc)
-                if side is not None:
-                    side.tick()
+            # One packet a wake: in lockstep ArduPilot sends one and waits for its answer, so a
+            # second read would only fail (a resend burst is read on the next wakes).
+            try:
+                data, addr = sock.recvfrom(2048)
+            except (BlockingIOError, InterruptedError, ConnectionRefusedError):
+                continue
+            reply = backend.handle(data)
+            if reply is None:
+                continue
+            try:
+                sock.sendto(reply, addr)
+            except OSError as exc:
+                log.debug("cannot answer %s: %s", addr, exc)
+            if side is not None and side.due(backend.sim.t_us):
+                side.tick()
 
 
 def wall_rate(frames: int, wall_s: float) -> float:
@@ -229,28 +232,30 @@ def wall_rate(frames: int, wall_s: float) -> float:
     return frames / wall_s if wall_s > 0 and math.isfinite(wall_s) else 0.0
 
 
-def serve_null(host: str, port: int, stop: Callable[[], bool]) -> int:
+def serve_null(host: str, port: int, stop: Callable[[], bool] | None = None) -> int:
     """A JSON "physics" that does nothing: a vehicle at rest at home, answering every frame.
 
     What ArduPilot's lockstep costs by itself, with no physics behind it (``tools/bench.py``
-    measures ArduCopter on it beside ArduCopter on ours).  Returns the frames answered.
+    measures ArduCopter on it beside ArduCopter on ours).  Without ``stop`` it reads blocking (one
+    system call a frame: the cheapest answer Python can give) until its process is ended.
+    Returns the frames answered.
     """
-    frames, last, t = 0, None, 0.0
+    frames, last, k, rate = 0, None, 0, 0.0
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
         sock.bind((host, port))
-        sock.settimeout(0.2)
-        while not stop():
+        if stop is not None:
+            sock.settimeout(0.2)
+        while stop is None or not stop():
             try:
                 data, addr = sock.recvfrom(2048)
             except (socket.timeout, ConnectionRefusedError):
                 continue
-            pkt = parse_servo_packet(data)
-            if isinstance(pkt, str):
+            if len(data) < 8:
                 continue
-            if pkt.frame_count != last:
-                last = pkt.frame_count
-                frames += 1
-                t += 1.0 / min(max(float(pkt.frame_rate_hz), FRAME_RATE_RANGE_HZ[0]), FRAME_RATE_RANGE_HZ[1])
-            sock.sendto((_REPLY % (t, 0.0, 0.0, 0.0, 0.0, 0.0, -9.80665, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+            frame_rate, frame_count = struct.unpack_from("<HI", data, 2)
+            if frame_count != last:
+                last, frames, k = frame_count, frames + 1, k + 1
+                rate = rate or min(max(float(frame_rate), FRAME_RATE_RANGE_HZ[0]), FRAME_RATE_RANGE_HZ[1])
+            sock.sendto((_REPLY % (k / rate, 0.0, 0.0, 0.0, 0.0, 0.0, -9.80665, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
                                    1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 25.2, 0.0)).encode(), addr)
     return frames

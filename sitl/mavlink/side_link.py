@@ -111,6 +111,12 @@ class SideLink:
     def _send(self, msg: Any, addr: Any = None) -> None:
         self.link.send(msg, addr, self.sim.t_us, sysid=self.sysid)
 
+    def due(self, t_us: int) -> bool:
+        """Something to send at ``t_us``: a period come round, or an event waiting (a cheap test,
+        asked every frame)."""
+        d = self._due
+        return t_us >= d["hb"] or t_us >= d["pos"] or t_us >= d["energy"] or bool(self.sim.events)
+
     def tick(self) -> None:
         """Send what is due at the simulation's time, and its events."""
         sim, t = self.sim, self.sim.t_us
