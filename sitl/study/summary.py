@@ -20,14 +20,18 @@ Z95 = 1.959963984540054
 
 
 def wilson(successes: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """The Wilson score interval of a proportion (0, 1 for n = 0)."""
+    """The Wilson score interval of a proportion (0, 1 for n = 0), from scipy.
+
+    ``z`` is the normal quantile of the confidence level (1.96: 95 %).  scipy's interval
+    contains the observed proportion at its ends (all or none recovered), which the formula
+    written out here before did not quite: 0.9999999999999998 for 60 of 60.
+    """
     if n == 0:
         return (0.0, 1.0)
-    p = successes / n
-    d = 1.0 + z * z / n
-    centre = (p + z * z / (2 * n)) / d
-    half = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
-    return (max(0.0, centre - half), min(1.0, centre + half))
+    from scipy.stats import binomtest, norm
+    level = 2.0 * float(norm.cdf(z)) - 1.0
+    ci = binomtest(successes, n).proportion_ci(confidence_level=level, method="wilson")
+    return (float(ci.low), float(ci.high))
 
 
 def spread(values: Sequence[float | None]) -> dict[str, float | None]:

@@ -104,6 +104,8 @@ def test_statistics_against_a_hand_computation():
     assert (lo, hi) == pytest.approx((centre - half, centre + half))
     assert (lo, hi) == pytest.approx((0.4902, 0.9433), abs=1e-4)  # the textbook values for 8/10
     assert wilson(0, 10)[0] == 0.0 and wilson(10, 10)[1] == pytest.approx(1.0)
+    # Every run recovered: the interval holds the observed 1.0 (the hand-written formula gave 1 - 2e-16).
+    assert wilson(60, 60)[1] == 1.0 and wilson(0, 60)[0] == 0.0
     assert spread([1.0, 2.0, 3.0, 4.0, None]) == {"p50": 2.5, "p95": pytest.approx(3.85), "max": 4.0}
     imp = impact_statistics([0.0, 2.0, 4.0, None], [0.0, 2.0, -2.0, 5.0])
     assert imp["points"] == 3 and imp["mean_ne_m"] == pytest.approx([2.0, 0.0])
