@@ -73,3 +73,16 @@ def test_the_compiled_cascade_is_in_use_where_it_can_be_built():
         pytest.skip(f"no C compiler ({cc}) here")
     else:
         assert engine.ENGINE == "c" and engine.step is not None
+
+
+def test_the_compiled_quiet_loop_is_in_use_where_it_can_be_built():
+    """tests/unit/test_quiet.py skips without the C loop: where a compiler exists it must be there, so
+    that a stale or missing build fails here instead of leaving the suite green."""
+    from sitl.runtime import quiet
+    cc = (sysconfig.get_config_var("CC") or "cc").split()[0]
+    if os.environ.get("SITL_QUIET") == "off":
+        assert quiet.ENGINE != "c"
+    elif shutil.which(cc) is None:
+        pytest.skip(f"no C compiler ({cc}) here")
+    else:
+        assert quiet.ENGINE == "c"
