@@ -41,6 +41,7 @@ from sitl.autopilot.control import attitude as attitude_mod
 from sitl.autopilot.control import position as position_mod
 from sitl.autopilot.control.cascade import ControlCascade
 from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.offboard import Offboard, OffboardCommand, OutputResidual
 from sitl.autopilot.control.position import NavTarget
 from sitl.autopilot.estimator import Estimator
 from sitl.autopilot.events import EventQueue, Severity
@@ -112,6 +113,10 @@ class Autopilot(Commander):
         if param_overrides:
             self.params.apply(param_overrides, "vehicle params")
         self.cascade = ControlCascade(self.params)
+        #: an outside controller's command (:mod:`.control.offboard`), held until replaced; None: the
+        #: cascade alone.  It acts only where the cascade flies (armed, airborne, no open-loop window).
+        self.offboard: OffboardCommand | None = None
+        self._offboard = Offboard()
         self.mission = MissionExecutor()
         self.launch = LaunchSequencer()
         self.failsafes = Failsafes()
@@ -373,8 +378,14 @@ class Autopilot(Commander):
         if self.landed and not self._liftoff:
             return self._idle_on_ground()
         s = self.state
-        return self.cascade.update(target, s.pos_ned_m, s.vel_ned_mps, s.q_wxyz, s.omega_frd_radps,
-                                   self.model, dt_s)
+        command = self.offboard
+        if command is None:
+            return self.cascade.update(target, s.pos_ned_m, s.vel_ned_mps, s.q_wxyz, s.omega_frd_radps,
+                                       self.model, dt_s)
+        # A residual rides on the cascade's own throttles; rates and thrust replace the loops above them.
+        baseline = self.cascade.update(target, s.pos_ned_m, s.vel_ned_mps, s.q_wxyz, s.omega_frd_radps,
+                                       self.model, dt_s) if isinstance(command, OutputResidual) else None
+        return self._offboard.throttles(command, self.cascade, baseline, s.omega_frd_radps, self.model, dt_s)
 
     def _idle_on_ground(self) -> tuple[float, ...]:
         self.cascade.reset()

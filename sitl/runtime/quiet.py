@@ -109,6 +109,8 @@ def why_not(sim: Any) -> str | None:
     t = sim.t_us
     if t == sim._quiet_declined_us:
         return "the C loop left this tick to Python"
+    if ap.offboard is not None:
+        return "an offboard command"
     if not ap.armed or ap.land_detector.landed or sim.state.landed:
         return "not flying"
     if ap.mode_id is not ModeId.GUIDED:

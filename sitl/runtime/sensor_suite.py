@@ -93,10 +93,15 @@ class SensorSuite:
         self._baro_glitch = p.get("SIM_BARO_GLITCH")
 
     def reset(self) -> None:
+        """A scenario reset: no delay line, no readings, and no normals drawn ahead (the next
+        reading draws a new block, as the first one did)."""
         self._history.clear()
         self._next_gps_us = 0
         self.last = None
         self.last_gps = None
+        self.last_baro = None
+        self._buf = []
+        self._buf_i = 0
 
     def _normals(self, n: int) -> list[float]:
         """``n`` standard normal draws, taken from a block drawn ahead (one numpy call per

@@ -211,6 +211,25 @@ class Simulation:
             self.autopilot.reset(self.state, armed=sc.armed, mode=sc.mode, rocket_loaded=sc.rocket_loaded)
             self.autopilot.now_us = self.t_us
 
+    def restart(self, seed: int) -> None:
+        """Begin a new run in this simulation, as a new ``Simulation(..., seed=seed)`` would begin it.
+
+        Unlike :meth:`reset`, time starts again from 0 and the one generator is reseeded (the same
+        object, which the world and the sensors share), so the run is the same, float for float, as
+        a fresh simulation's with the same parameters: an in-process episode reset (the gym
+        environments) that costs no construction.  Only for a simulation no link is watching:
+        a link's time stamps must never go back.
+        """
+        self.seed = int(seed)
+        self.rng.bit_generator.state = np.random.PCG64(self.seed).state  # what default_rng(seed) holds
+        self.t_us = 0
+        self._quiet_declined_us = -1
+        self.events.clear()
+        if self.autopilot is not None:
+            self.autopilot.now_us = 0
+            self.autopilot.offboard = None
+        self.reset()
+
     @property
     def armed(self) -> bool:
         """Motors armed (the autopilot's flag, or a plain one without an autopilot)."""

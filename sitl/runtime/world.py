@@ -116,7 +116,9 @@ class World:
         self._update_flags()
 
     def reset(self) -> None:
-        """A scenario reset: a fresh turbulence state, no gust or push under way."""
+        """A scenario reset: a fresh turbulence state, no gust or push under way, and no memory of
+        the last wind (until the next step samples it: the vehicle file's, as at the start)."""
+        self.wind_ned_mps = self.vehicle.aero.wind_ned_mps
         self._turb = (0.0, 0.0, 0.0)
         self._turb_started = False
         self._next_turb_us = self._next_wind_us = 0

@@ -12,7 +12,7 @@ of the study and the run's indices (see :mod:`.spec`).
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Mapping
 
 from sitl.config.loader import VehicleConfig
 from sitl.runtime.simulation import Simulation
@@ -28,14 +28,10 @@ ROCKET_DT_S = 0.02
 ROCKET_MAX_S = 600.0
 
 
-def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str, Any]:
-    """One launch: the row of ``runs.parquet`` (indices, seed, inputs, outcome)."""
-    seed = run_seed(study.seed, point, run)
-    inputs = study.inputs(point, run)
-    row: dict[str, Any] = {"point": point, "run": run, "seed": seed}
-    row.update({k: inputs[k] for k in sorted(inputs)})
-    sim = Simulation(cfg.vehicle, scenario=study.scenario, param_overrides=cfg.param_overrides, seed=seed)
-    sim.fly_rocket_in_step = False  # nothing sees the rocket before finish_rocket flies it to its impact
+def apply_inputs(sim: Simulation, inputs: Mapping[str, Any]) -> tuple[float | None, dict[str, Any]]:
+    """Set a run's sampled ``params.*`` on ``sim``; returns the launch's velocity (m/s; None without
+    ``launch.velocity_mps``) and its other arguments (``launch.*``: model, recoil fraction, ...) for
+    :meth:`Simulation.launch`."""
     launch: dict[str, Any] = {}
     for key, value in inputs.items():
         section, _, name = key.partition(".")
@@ -46,11 +42,36 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
             sim.params.set(name, min(max(float(value), d.min), d.max) if not d.integer
                            else float(round(min(max(float(value), d.min), d.max))))
         else:
-            launch[name] = value
+            launch[name] = str(value) if name == "model" else float(value)
+    velocity = launch.pop("velocity_mps", None)
+    return (None if velocity is None else float(velocity)), launch
+
+
+def vehicle_outcome(sim: Simulation) -> dict[str, Any]:
+    """The vehicle's part of a run's outcome, from its launch report (not launched: no figures)."""
+    monitor = sim.launch_monitor
+    if monitor is None:
+        return {"launched": False, "recovered": False, "recovery_s": None, "crashed": sim.crashed,
+                "max_tilt_deg": None, "alt_loss_m": None, "drift_m": None}
+    report = monitor.report
+    return {"launched": True, "recovered": report.recovery_time_s is not None, "recovery_s": report.recovery_time_s,
+            "crashed": bool(sim.crashed or report.crashed), "max_tilt_deg": report.max_tilt_deg,
+            "alt_loss_m": report.max_altitude_loss_m, "drift_m": report.max_drift_m}
+
+
+def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str, Any]:
+    """One launch: the row of ``runs.parquet`` (indices, seed, inputs, outcome)."""
+    seed = run_seed(study.seed, point, run)
+    inputs = study.inputs(point, run)
+    row: dict[str, Any] = {"point": point, "run": run, "seed": seed}
+    row.update({k: inputs[k] for k in sorted(inputs)})
+    sim = Simulation(cfg.vehicle, scenario=study.scenario, param_overrides=cfg.param_overrides, seed=seed)
+    sim.fly_rocket_in_step = False  # nothing sees the rocket before finish_rocket flies it to its impact
+    velocity, launch = apply_inputs(sim, inputs)
+    assert velocity is not None  # the study file requires launch.velocity_mps
     sim.run_for(study.settle_s)
     t0 = sim.t_us
-    velocity = float(launch.pop("velocity_mps"))
-    out = sim.launch(velocity, **{k: (str(v) if k == "model" else float(v)) for k, v in launch.items()})
+    out = sim.launch(velocity, **launch)
     if not out.accepted:
         row.update({k: None for k in OUTCOMES})
         row.update(launched=False, recovered=False, crashed=False, sim_s=0.0)
@@ -62,14 +83,8 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
     rocket = sim.finish_rocket(ROCKET_DT_S, ROCKET_MAX_S)
     p0 = report.launch_pos_ned_m
     impact = rocket.pos_ned_m if rocket is not None and not rocket.in_flight else None
+    row.update(vehicle_outcome(sim))
     row.update(
-        launched=True,
-        recovered=report.recovery_time_s is not None,
-        recovery_s=report.recovery_time_s,
-        crashed=bool(sim.crashed or report.crashed),
-        max_tilt_deg=report.max_tilt_deg,
-        alt_loss_m=report.max_altitude_loss_m,
-        drift_m=report.max_drift_m,
         rocket_impact_n_m=None if impact is None else impact[0],
         rocket_impact_e_m=None if impact is None else impact[1],
         rocket_range_m=None if impact is None else math.hypot(impact[0] - p0[0], impact[1] - p0[1]),

@@ -158,7 +158,10 @@ class Study:
 
     def inputs(self, point: int, run: int) -> dict[str, Any]:
         """The sampled inputs of one run (dotted keys), from its own generator."""
-        rng = np.random.default_rng(run_seed(self.seed, point, run))
+        return self.sample(np.random.default_rng(run_seed(self.seed, point, run)), point)
+
+    def sample(self, rng: np.random.Generator, point: int = 0) -> dict[str, Any]:
+        """Inputs drawn from ``rng`` at study point ``point`` (dotted keys; the point's fixed values kept)."""
         fixed = self.points()[point]
         out = {}
         for key, q in self.quantities.items():

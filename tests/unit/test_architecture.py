@@ -45,6 +45,17 @@ def test_only_the_mavlink_package_imports_pymavlink():
         assert not any(m.startswith("pymavlink") for m in _imports(f)), f.relative_to(PKG)
 
 
+def test_only_the_gym_package_imports_gymnasium_and_it_opens_no_socket():
+    # gymnasium is an optional extra: nothing else in the simulator may need it.
+    for f in PKG.rglob("*.py"):
+        uses = any(m == "gymnasium" or m.startswith("gymnasium.") for m in _imports(f))
+        if "gym" not in f.relative_to(PKG).parts:
+            assert not uses, f.relative_to(PKG)
+    for f in _files("gym"):
+        bad = {m for m in _imports(f) if m in ("socket", "select", "time", "pymavlink") or m.startswith("sitl.mavlink")}
+        assert not bad, f"{f.relative_to(PKG)} imports {sorted(bad)}"
+
+
 def test_wall_clock_is_read_in_one_module():
     readers = [f.relative_to(PKG) for f in PKG.rglob("*.py")
                if "time" in _imports(f) and "time." in f.read_text(encoding="utf-8")]

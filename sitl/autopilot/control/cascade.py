@@ -53,6 +53,11 @@ class ControlCascade:
         self._gains = self._pack_gains()
         params.on_change(self._on_param)
 
+    @property
+    def spin_min(self) -> float:
+        """``MOT_SPIN_MIN``: the least throttle the mixer gives a spinning rotor (0..1)."""
+        return self._spin_min
+
     def _on_param(self, name: str, value: float) -> None:
         if name == "MOT_SPIN_MIN":
             self._spin_min = value
