@@ -9,6 +9,10 @@ Measures (all in one run, so ratios compare like with like on a shared machine):
 * ``loop``: physics 1 kHz + autopilot 400 Hz, socket-free, hovering at 50 m in
   GUIDED on the estimator (``loop_rtf``) and on the truth (``loop_truth_rtf``;
   ``estimator_cost_pct`` is how much slower the estimator makes the loop);
+* ``gym``: ``LaunchRecovery-v0`` (its default episodes: a launch in a turbulent wind, sensor
+  noise) at 100 Hz with the built-in autopilot acting, on one core: ``gym_steps_per_s`` (agent
+  steps per wall second), ``gym_resets_per_s``, and ``gym_vs_loop`` (its real-time factor over
+  the bare loop's, in the same run);
 * ``sitl``: the full simulator as fast as possible (physics, autopilot, MAVLink
   services, default telemetry sent over UDP to a loopback sink): ``sitl_rtf``;
 * ``ack``: a simulator process at real time, a pymavlink client on loopback,
@@ -89,6 +93,42 @@ def bench_loop(sim_s: float, repeats: int) -> dict[str, float]:
     return {"loop_rtf": round(sim_s / best[3], 2), "loop_us_per_step": round(best[3] / (sim_s * 1000) * 1e6, 3),
             "loop_truth_rtf": round(sim_s / best[10], 2),
             "estimator_cost_pct": round((best[3] / best[10] - 1.0) * 100.0, 1)}
+
+
+def bench_gym(episodes: int, repeats: int, resets: int = 500) -> dict[str, float] | None:
+    """The launch-recovery environment at 100 Hz with the built-in autopilot acting (a zero residual),
+    on its default episodes (a launch in a turbulent wind, sensor noise): agent steps per wall second
+    (resets not counted), and resets per second; best of ``repeats`` each.  None without gymnasium."""
+    try:
+        import numpy as np
+
+        from sitl.gym import LaunchRecoveryEnv
+    except ImportError:
+        return None
+    env = LaunchRecoveryEnv()
+    zero = np.zeros(4, dtype=np.float32)
+    env.reset(seed=1)
+    best_step = best_reset = float("inf")
+    steps = 0
+    for _ in range(repeats):
+        wall = 0.0
+        steps = 0
+        for i in range(episodes):
+            env.reset(seed=1000 + i)
+            t0 = time.perf_counter()
+            while True:
+                steps += 1
+                _, _, terminated, truncated, _ = env.step(zero)
+                if terminated or truncated:
+                    break
+            wall += time.perf_counter() - t0
+        best_step = min(best_step, wall / steps)
+        t0 = time.perf_counter()
+        for _ in range(resets):
+            env.reset()
+        best_reset = min(best_reset, (time.perf_counter() - t0) / resets)
+    return {"gym_steps_per_s": round(1.0 / best_step), "gym_resets_per_s": round(1.0 / best_reset),
+            "gym_rtf": round(env._dt_s / best_step, 1)}
 
 
 def bench_sitl(sim_s: float, repeats: int) -> dict[str, float]:
@@ -312,7 +352,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--arducopter-seconds", type=float, default=60.0,
                     help="simulated seconds of each ArduCopter run (default 60)")
     ap.add_argument("--only", default=None,
-                    help="comma-separated sections to run (physics,loop,sitl,ack,realtime,dispersion,memory,"
+                    help="comma-separated sections to run (physics,loop,gym,sitl,ack,realtime,dispersion,memory,"
                          "bisection,arducopter,rotorpy); default all")
     ap.add_argument("--fleet", default="10,40,100",
                     help="vehicle counts tried at real time in one process (10,40,100; 100 is --count's most)")
@@ -336,6 +376,19 @@ def main(argv: list[str] | None = None) -> int:
         out.update(bench_loop(args.sim_seconds, args.repeats))
         print(f"  {out['loop_us_per_step']} µs/step, {out['loop_rtf']}x real time on the estimator, "
               f"{out['loop_truth_rtf']}x on the truth (estimator +{out['estimator_cost_pct']} %)")
+    if want("gym"):
+        print("gym LaunchRecovery-v0 at 100 Hz, the built-in autopilot acting, 5 episodes of 10 s, best of 3 ...",
+              flush=True)
+        g = bench_gym(5, 3)
+        if g is None:
+            print("  gymnasium is not installed (pip install -e '.[gym]'); skipped")
+        else:
+            out.update(g)
+            if "loop_rtf" in out:
+                out["gym_vs_loop"] = round(g["gym_rtf"] / float(out["loop_rtf"]), 2)
+            print(f"  {g['gym_steps_per_s']} agent steps/s ({g['gym_rtf']}x real time"
+                  + (f", {out['gym_vs_loop']} of the bare loop's" if "gym_vs_loop" in out else "")
+                  + f"), {g['gym_resets_per_s']} resets/s")
     if want("sitl"):
         print(f"full simulator as fast as possible, telemetry to a UDP sink, {args.sim_seconds:g} s, "
               f"best of {args.repeats} ...", flush=True)
