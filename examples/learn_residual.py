@@ -99,7 +99,8 @@ def main(argv: list[str] | None = None) -> int:
         lo, hi = summary["recovered_ci95"]
         print(f"{name:17s} on {args.test_episodes} held-out seeds: return mean {summary['return']['mean']:.4f}; "
               f"recovered {summary['recovered_fraction']:.1%} (95 % {lo:.1%}..{hi:.1%}); "
-              f"height loss p95 {summary['alt_loss_m']['p95']:.3f} m; tilt p95 {summary['max_tilt_deg']['p95']:.2f} deg; "
+              f"height loss p95 {summary['alt_loss_m']['p95']:.3f} m; "
+              f"tilt p95 {summary['max_tilt_deg']['p95']:.2f} deg; "
               f"recovery p95 {summary['recovery_s']['p95'] or float('nan'):.2f} s; crashed {summary['crashed']}")
     if args.out is not None:
         args.out.parent.mkdir(parents=True, exist_ok=True)

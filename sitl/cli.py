@@ -9,8 +9,9 @@
 Defaults: the shipped vehicle, ``ground``, home at Pociūnai airfield, outputs
 ``udp:127.0.0.1:14550`` (ground stations) and ``udp:127.0.0.1:14540`` (API
 clients), real time.  ``--instance N`` adds 10·N to the ground-station port, N
-to the API port (PX4's numbering, which MAVSDK users know) and N to the system id (1).  Each output sends from its own local socket, bound to
-loopback unless ``--bind`` says otherwise, and answers whoever writes to it.
+to the API port (PX4's numbering, which MAVSDK users know) and N to the system id (1).
+Each output sends from its own local socket, bound to loopback unless ``--bind`` says
+otherwise, and answers whoever writes to it.
 Parameters, the mission, the fence and the rally points persist in a state
 file per instance (``--state``; ``--wipe`` forgets it).  Parameter values, each
 later one winning: the code's defaults, the vehicle file's ``params:``, the
@@ -191,7 +192,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scenario", choices=SCENARIOS, default="ground", help="initial state (default: ground)")
     p.add_argument("--home", type=_home, default=None,
                    help="home as LAT,LON,ALT_M[,YAW_DEG] (default: Pociunai airfield 54.648056,24.061944,46)")
-    p.add_argument("--instance", type=int, default=0, help="N: ground-station port +10·N, API port +N, system id 1+N (default 0)")
+    p.add_argument("--instance", type=int, default=0,
+                   help="N: ground-station port +10·N, API port +N, system id 1+N (default 0)")
     p.add_argument("--count", type=int, default=1, metavar="N",
                    help="simulate N vehicles in this process, instances --instance .. --instance+N-1 (system "
                         "ids, API ports and state files each their own; all send to the one ground-station port)")

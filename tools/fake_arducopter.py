@@ -166,7 +166,8 @@ def main(argv: list[str] | None = None) -> int:
     else:
         print(f"{out['frames']} frames at {out['frame_rate_hz']} Hz in {out['wall_s']} s "
               f"({out['frames_per_wall_s']:.0f} frames per wall second); hover {out['hover_alt_m']:.2f} m; "
-              f"launch at {out['launch_t_s']:.1f} s: lost {out['alt_loss_m']:.2f} m, tilt {out['max_tilt_deg']:.1f} deg, "
+              f"launch at {out['launch_t_s']:.1f} s: lost {out['alt_loss_m']:.2f} m, "
+              f"tilt {out['max_tilt_deg']:.1f} deg, "
               f"drift {out['max_drift_m']:.2f} m; {'recovered' if out['recovered'] else 'NOT recovered'}")
     return 0 if out["recovered"] else 1
 

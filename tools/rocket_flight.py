@@ -77,7 +77,8 @@ def drone_launch(vehicle: str, plot: Path | None, as_json: bool) -> int:
                "rocket_impact_ned_m": r.rocket_impact_ned_m, "rocket_range_m": r.rocket_range_m}
     print(f"{cfg.name}: {cfg.vehicle.rocket.motor.designation} fired from the 50 m hover: "
           f"out of the tube at {r.rocket_speed_mps:.1f} m/s after {r.tube_exit_s * 1000:.0f} ms; the vehicle "
-          f"felt {r.launcher_impulse_ns:.2f} N·s ({r.quad_speed_mps:.2f} m/s), pitched {r.max_pitch_excursion_deg:.1f}°, "
+          f"felt {r.launcher_impulse_ns:.2f} N·s ({r.quad_speed_mps:.2f} m/s), "
+          f"pitched {r.max_pitch_excursion_deg:.1f}°, "
           f"lost {r.max_altitude_loss_m:.2f} m; the rocket reached {r.rocket_apogee_m:.0f} m at up to "
           f"{r.rocket_max_speed_mps:.0f} m/s (Mach {r.rocket_max_mach:.2f}) and landed {r.rocket_range_m:.0f} m away "
           f"after {r.rocket_flight_time_s:.1f} s")
@@ -93,7 +94,8 @@ def drone_launch(vehicle: str, plot: Path | None, as_json: bool) -> int:
         a1.set_ylabel("height above home (m)")
         a1.set_title(f"{cfg.vehicle.rocket.motor.designation} from the hover: the rocket")
         a1.legend()
-        a2.plot([t for t, _, _ in vehicle_path], [d * 100 for _, d, _ in vehicle_path], label="distance from launch point (cm)")
+        a2.plot([t for t, _, _ in vehicle_path], [d * 100 for _, d, _ in vehicle_path],
+                label="distance from launch point (cm)")
         a2.plot([t for t, _, _ in vehicle_path], [p for _, _, p in vehicle_path], label="|pitch| (deg)")
         a2.set_xlabel("time after ignition (s)")
         a2.set_title("the vehicle")
@@ -173,7 +175,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{motor.designation} ({motor.maker}, {motor.total_impulse_ns:.0f} N·s, {motor.burn_time_s:g} s) in a "
           f"{args.dry_mass_kg:g} kg rocket ({body.mass(0):.3f} kg at lift-off), {args.elevation_deg:g}° rail "
           f"of {args.rail_length_m:g} m")
-    print(f"  rail exit {r.rail_exit_speed_mps:.1f} m/s at {r.rail_exit_time_s:.3f} s; burnout {r.burnout_time_s:.2f} s "
+    print(f"  rail exit {r.rail_exit_speed_mps:.1f} m/s at {r.rail_exit_time_s:.3f} s; "
+          f"burnout {r.burnout_time_s:.2f} s "
           f"at {r.burnout_speed_mps:.1f} m/s; apogee {r.apogee_m:.1f} m at {r.apogee_time_s:.2f} s; "
           f"max {r.max_speed_mps:.1f} m/s (Mach {r.max_mach:.2f}); lands {r.impact_range_m:.1f} m away "
           f"after {r.flight_time_s:.2f} s")

@@ -48,7 +48,7 @@ def run_mission(client: VehicleClient, path: str, timeout_s: float = 300.0,
         rep.reason = f"upload refused (MAV_MISSION_RESULT {result})"
         return rep
     say(f"uploaded {len(items)} items")
-    for step, (fn, what) in enumerate([(lambda: client.set_mode("GUIDED"), "GUIDED"),
+    for fn, what in ([(lambda: client.set_mode("GUIDED"), "GUIDED"),
                                         (client.arm, "arm"),
                                         (lambda: client.set_mode("AUTO"), "AUTO"),
                                         (lambda: client.command(MAV.MAV_CMD_MISSION_START), "MISSION_START")]):

@@ -103,9 +103,10 @@ def soak(sim_seconds: float, mission_path: str, sample_every_s: float = 60.0) ->
             ap.set_mode(ModeId.GUIDED)
             ap.arm()
             if ap.start_mission().ok:
-                run(400.0, lambda: not ap.armed)
+                run(400.0, lambda ap=ap: not ap.armed)
                 rep.missions_completed += int(not ap.armed and sim.state.landed)
-            for name, kwargs, hold in (("hover50", {}, 20.0), ("hover50", {"model": "thesis", "thesis_window_s": 1.0}, 30.0)):
+            for name, kwargs, hold in (("hover50", {}, 20.0),
+                                       ("hover50", {"model": "thesis", "thesis_window_s": 1.0}, 30.0)):
                 sim.reset(name)
                 run(0.5)
                 if sim.launch(60.0 if not kwargs else 57.5, **kwargs).accepted:

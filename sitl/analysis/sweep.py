@@ -74,7 +74,7 @@ def run_sweep(client: VehicleClient, velocities: list[float], model: str, second
             raise ClientError(f"no launch report for {v} m/s")
         last = t0
 
-        def nearest(kind: str, t_ms: float):
+        def nearest(kind: str, t_ms: float, samples=samples, t0=t0):
             pts = [p for p in samples[kind] if p[0] >= t0]
             return min(pts, key=lambda p: abs(p[0] - t_ms))[1] if pts else None
 

@@ -2,8 +2,8 @@
 
 ``Autopilot.update(t_us, truth, battery, readings)`` is one control tick (400 Hz):
 it updates its estimate of the state from the sensor readings
-(:mod:`.estimator`; or takes the truth when ``AHRS_EKF_TYPE`` is 10), runs the land detector, the failsafes and the launch
-sequence, lets the active flight mode choose a target, and runs the control
+(:mod:`.estimator`; or takes the truth when ``AHRS_EKF_TYPE`` is 10), runs the land detector,
+the failsafes and the launch sequence, lets the active flight mode choose a target, and runs the control
 cascade to motor throttles.
 
 The jobs live in files named after them:

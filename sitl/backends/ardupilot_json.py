@@ -36,7 +36,7 @@ import select
 import socket
 import struct
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Callable
 
 from sitl.autopilot.outputs import ARDUCOPTER_TO_ROTOR, PWM_MAX, PWM_MIN
 from sitl.runtime.simulation import Simulation

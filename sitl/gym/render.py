@@ -51,14 +51,11 @@ class Renderer:
             ax.clear()
             sign = -1.0 if j == 2 else 1.0  # the side view shows height (up), NED's z is down
 
-            def xy(v: tuple[float, float, float]) -> tuple[float, float]:
-                return v[i], sign * v[j]
-
-            cx, cy = xy(p)
+            cx, cy = p[i], sign * p[j]
             for a, b in ((ends[0], ends[1]), (ends[2], ends[3])):
                 ax.plot([cx + a[i], cx + b[i]], [cy + sign * a[j], cy + sign * b[j]], color="black", lw=2)
             ax.plot([cx, cx + up[i]], [cy, cy + sign * up[j]], color="tab:red", lw=1.5)
-            sx, sy = xy(sp)
+            sx, sy = sp[i], sign * sp[j]
             ax.plot([sx], [sy], marker="+", color="tab:green", markersize=12)
             if self.track:
                 t = np.array(self.track)

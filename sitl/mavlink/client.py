@@ -273,7 +273,7 @@ class VehicleClient:
         for seq in range(count.count):
             for _ in range(retries):
                 mav.mission_request_int_send(self.target_system, self.target_component, seq, mission_type)
-                it = self.recv("MISSION_ITEM_INT", retry_s, lambda m: m.seq == seq)
+                it = self.recv("MISSION_ITEM_INT", retry_s, lambda m, seq=seq: m.seq == seq)
                 if it is not None:
                     items.append(it)
                     break

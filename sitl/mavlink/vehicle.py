@@ -26,10 +26,6 @@ from typing import Any, Callable
 from sitl.autopilot.events import Severity
 from sitl.mavlink.dialect import ROCKET_SYSID_OFFSET
 
-#: How many recent packets a vehicle with peers remembers to drop copies.  Copies arrive together
-#: (one send to every socket); well under 256, or a client's sequence number wrapping round would
-#: make a new packet look like an old one.
-RECENT_PACKETS = 32
 from sitl.mavlink.link import Link
 from sitl.mavlink.services.base import (
     ALL,
@@ -53,6 +49,11 @@ from sitl.mavlink.services.telemetry import TelemetryService
 from sitl.runtime.ports import VehiclePorts
 
 log = logging.getLogger(__name__)
+
+#: How many recent packets a vehicle with peers remembers to drop copies.  Copies arrive together
+#: (one send to every socket); well under 256, or a client's sequence number wrapping round would
+#: make a new packet look like an old one.
+RECENT_PACKETS = 32
 
 
 class MavlinkVehicle:

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from fnmatch import fnmatchcase
 from typing import Any
 
-D, O, R = "different", "only_ours", "only_reference"
+D, OURS, R = "different", "only_ours", "only_reference"
 
 
 @dataclass(frozen=True)
@@ -58,10 +58,10 @@ CLIENT_READS: dict[str, tuple[str, ...]] = {
 
 KEPT: tuple[Kept, ...] = (
     # --- on purpose: our own features -----------------------------------------------------------
-    Kept("params", "LNCH_*", (O,), "the launcher's parameters: ArduCopter has no launcher"),
-    Kept("params", "SIM_GUST_*", (O,), "a 1-cosine gust: ArduPilot's SITL has none (its SIM_WIND_* are served "
+    Kept("params", "LNCH_*", (OURS,), "the launcher's parameters: ArduCopter has no launcher"),
+    Kept("params", "SIM_GUST_*", (OURS,), "a 1-cosine gust: ArduPilot's SITL has none (its SIM_WIND_* are served "
                                        "under its names and units)"),
-    Kept("params", "RTL_ALT_M", (O,), "ArduCopter 4.7 renames RTL_ALT (cm) to RTL_ALT_M (m) and MAVSDK 4.1 reads "
+    Kept("params", "RTL_ALT_M", (OURS,), "ArduCopter 4.7 renames RTL_ALT (cm) to RTL_ALT_M (m) and MAVSDK 4.1 reads "
                                       "it, but this 4.7.0-dev build has not renamed it yet: served as an alias"),
     Kept("params", "SIM_BATT_VOLTAGE", (D,), "the simulated pack is the vehicle file's (6S, 25.2 V full); "
                                             "ArduPilot's SITL simulates a 3S"),
@@ -85,17 +85,17 @@ KEPT: tuple[Kept, ...] = (
                                      "where INS_USE exists: without it, it checks the first (INS_ACCOFFS_*)"),
     Kept("params", "INS_ACC[23]OFFS_X", (R,), "see INS_USE: one accelerometer"),
     # --- on purpose: what scripts need ---------------------------------------------------------
-    Kept("streams", "unasked.*", (O, D), "streams flow from the start (ArduCopter sends nothing until a ground "
+    Kept("streams", "unasked.*", (OURS, D), "streams flow from the start (ArduCopter sends nothing until a ground "
                                          "station asks, which scripts and loggers trip over)"),
     Kept("streams", "*ESC_TELEMETRY_1_TO_4", (R,), "no ESC telemetry is simulated"),
     Kept("streams", "*TERRAIN_REPORT", (R,), "no terrain database"),
     Kept("streams", "*SCALED_IMU3", (R,), "two IMUs (RAW_IMU, SCALED_IMU2), not ArduPilot SITL's three"),
     Kept("streams", "*SCALED_PRESSURE2", (R,), "one barometer, not ArduPilot SITL's two"),
-    Kept("streams", "*LOCAL_POSITION_NED", (O,), "ArduCopter lists LOCAL_POSITION in its POSITION group "
+    Kept("streams", "*LOCAL_POSITION_NED", (OURS,), "ArduCopter lists LOCAL_POSITION in its POSITION group "
                                                  "but sent none here; ours sends it, as the group says"),
-    Kept("streams", "interval.*", (O,), "a message only we send (HIGHRES_IMU, ATTITUDE_QUATERNION, "
+    Kept("streams", "interval.*", (OURS,), "a message only we send (HIGHRES_IMU, ATTITUDE_QUATERNION, "
                                         "EXTENDED_SYS_STATE, HOME_POSITION, SIM_STATE, FENCE_STATUS)"),
-    Kept("streams", "request.*", (O,), "a message only we send"),
+    Kept("streams", "request.*", (OURS,), "a message only we send"),
     # --- on purpose: identity ------------------------------------------------------------------
     Kept("identity", "AUTOPILOT_VERSION.flight_sw_version", (D,), "we claim the last stable release (4.6.0); "
                                                                   "the reference is a 4.7 development build"),
@@ -128,8 +128,9 @@ def explain(finding: Any) -> str | None:
     """The reason a non-identical finding is kept, or None."""
     if finding.category == "params" and finding.verdict == R and finding.key not in CLIENT_READS:
         return "an ArduCopter feature this simulator does not model: absent, never served as a dead value"
-    if finding.category == "params" and finding.verdict == D and finding.ours["type"] == finding.reference["type"] \
-            and abs(finding.ours["default"] - finding.reference["value"]) <= 1e-5 * max(1.0, abs(finding.ours["default"])):
+    ours, ref = finding.ours, finding.reference
+    if finding.category == "params" and finding.verdict == D and ours["type"] == ref["type"] \
+            and abs(ours["default"] - ref["value"]) <= 1e-5 * max(1.0, abs(ours["default"])):
         return "as ArduPilot's SITL defaults file (copter.parm, which sim_vehicle.py loads) sets it"
     for rule in KEPT:
         if rule.category == finding.category and finding.verdict in rule.verdicts \

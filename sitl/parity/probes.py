@@ -287,7 +287,7 @@ def probe_params(c: Conversation, obs: Observations) -> None:
             entries, _total = param_pack.unpack(data)
         except ValueError:
             entries = []
-        for name, ap_type, value, default in entries:
+        for name, _ap_type, value, default in entries:
             defaults[name] = float(value if default is None else default)
     obs.setdefault("params_meta", {})["count"] = len(values)
     for name, (ptype, value) in sorted(values.items()):
@@ -519,7 +519,7 @@ def probe_refusals(c: Conversation, obs: Observations) -> None:
         out[f"{name}: result"] = r["result"]
         out[f"{name}: texts"] = [_words(t) for t in r["texts"] if not t.startswith(("EKF", "GPS", "Field", "AHRS"))]
     set_mode(c, 0)
-    for t, sev, text in list(c.texts):
+    for _t, sev, text in list(c.texts):
         if text.startswith(("PreArm", "Arm:")):
             out.setdefault("prearm severities", set())
             out["prearm severities"].add(sev)
@@ -583,7 +583,7 @@ def _upload(c: Conversation, items: list[Any], mtype: int) -> list[str]:
     end = time.monotonic() + 10.0
     while time.monotonic() < end:
         m = c.client.recv(["MISSION_REQUEST_INT", "MISSION_REQUEST", "MISSION_ACK"], 1.0,
-                          lambda m: getattr(m, "mission_type", 0) == mtype)
+                          lambda m, mtype=mtype: getattr(m, "mission_type", 0) == mtype)
         if m is None:
             seq.append("(silence)")
             break
@@ -600,13 +600,13 @@ def _upload(c: Conversation, items: list[Any], mtype: int) -> list[str]:
 def _download(c: Conversation, mtype: int) -> list[str]:
     mav = c.client.conn.mav
     mav.mission_request_list_send(c.sysid, 1, mtype)
-    m = c.client.recv("MISSION_COUNT", 2.0, lambda m: getattr(m, "mission_type", 0) == mtype)
+    m = c.client.recv("MISSION_COUNT", 2.0, lambda m, mtype=mtype: getattr(m, "mission_type", 0) == mtype)
     if m is None:
         return ["(no MISSION_COUNT)"]
     seq = [f"MISSION_COUNT {m.count}"]
     for i in range(m.count):
         mav.mission_request_int_send(c.sysid, 1, i, mtype)
-        it = c.client.recv("MISSION_ITEM_INT", 2.0, lambda x: x.seq == i)
+        it = c.client.recv("MISSION_ITEM_INT", 2.0, lambda x, i=i: x.seq == i)
         seq.append("(none)" if it is None else f"MISSION_ITEM_INT {it.seq} cmd {it.command}")
     mav.mission_ack_send(c.sysid, 1, MAV.MAV_MISSION_ACCEPTED, mtype)
     return seq
@@ -641,7 +641,7 @@ def probe_missions(c: Conversation, obs: Observations) -> None:
             out[f"{label}: DO_SET_MISSION_CURRENT 99"] = c.command(MAV.MAV_CMD_DO_SET_MISSION_CURRENT, 99,
                                                                    wait_text_s=0.0)["result"]
         mav.mission_clear_all_send(c.sysid, 1, mtype)
-        a = c.client.recv("MISSION_ACK", 2.0, lambda m: getattr(m, "mission_type", 0) == mtype)
+        a = c.client.recv("MISSION_ACK", 2.0, lambda m, mtype=mtype: getattr(m, "mission_type", 0) == mtype)
         out[f"{label}: clear"] = None if a is None else a.type
         out[f"{label}: download after clear"] = _download(c, mtype)
     # Errors.
@@ -682,8 +682,8 @@ def probe_qgc(c: Conversation, obs: Observations) -> None:
     t0 = c.text_count
     for gid, hz in QGC_STREAMS:
         mav.request_data_stream_send(c.sysid, 1, gid, hz, 1)
-    out["SET_MESSAGE_INTERVAL HOME_POSITION"] = c.command(MAV.MAV_CMD_SET_MESSAGE_INTERVAL,
-                                                          MAV.MAVLINK_MSG_ID_HOME_POSITION, 1e6, wait_text_s=0)["result"]
+    out["SET_MESSAGE_INTERVAL HOME_POSITION"] = c.command(
+        MAV.MAV_CMD_SET_MESSAGE_INTERVAL, MAV.MAVLINK_MSG_ID_HOME_POSITION, 1e6, wait_text_s=0)["result"]
     out["SET_MESSAGE_INTERVAL EXTENDED_SYS_STATE"] = c.command(
         MAV.MAV_CMD_SET_MESSAGE_INTERVAL, MAV.MAVLINK_MSG_ID_EXTENDED_SYS_STATE, 1e6, wait_text_s=0)["result"]
     r, m = c.request_message(MAV.MAVLINK_MSG_ID_AUTOPILOT_VERSION)
@@ -707,7 +707,8 @@ def probe_qgc(c: Conversation, obs: Observations) -> None:
     for name in ("RCMAP_ROLL", "RCMAP_PITCH", "RCMAP_YAW", "RCMAP_THROTTLE", "FRAME_CLASS", "COMPASS_DEV_ID",
                  "COMPASS_USE", "COMPASS_OFS_X", "INS_ACCOFFS_X"):
         mav.param_request_read_send(c.sysid, 1, name.encode(), -1)
-        out[f"setup page reads {name}"] = c.client.recv("PARAM_VALUE", 2.0, lambda m: m.param_id == name) is not None
+        reply = c.client.recv("PARAM_VALUE", 2.0, lambda m, name=name: m.param_id == name)
+        out[f"setup page reads {name}"] = reply is not None
     popups = [text for n, sev, text in c.texts if n > t0 and sev <= MAV.MAV_SEVERITY_ERROR
               and not text.lower().startswith(("prearm", "preflight"))]
     out["critical popups"] = popups

@@ -43,4 +43,5 @@ def speed_of_sound_mps(alt_m: float) -> float:
 
 def altitude_m(pressure: float) -> float:
     """The inverse of :func:`pressure_pa`: the ISA altitude (m AMSL) of a static pressure (Pa)."""
-    return SEA_LEVEL_TEMPERATURE_K / LAPSE_RATE_K_PER_M * (1.0 - (pressure / SEA_LEVEL_PRESSURE_PA) ** (1.0 / _EXPONENT))
+    ratio = pressure / SEA_LEVEL_PRESSURE_PA
+    return SEA_LEVEL_TEMPERATURE_K / LAPSE_RATE_K_PER_M * (1.0 - ratio ** (1.0 / _EXPONENT))

@@ -97,4 +97,5 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
 
 def run_batch(study: Study, cfg: VehicleConfig, point: int, first: int, count: int) -> dict[str, Any]:
     """Runs ``first`` .. ``first + count - 1`` of ``point`` and their rows."""
-    return {"point": point, "first": first, "rows": [run_one(study, cfg, point, r) for r in range(first, first + count)]}
+    rows = [run_one(study, cfg, point, r) for r in range(first, first + count)]
+    return {"point": point, "first": first, "rows": rows}

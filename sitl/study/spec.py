@@ -96,7 +96,8 @@ def parse_quantity(v: Any, where: str, problems: list[str], text_ok: bool = Fals
         (kind, args), = v.items()
         if kind not in DISTRIBUTIONS:
             near = difflib.get_close_matches(str(kind), list(DISTRIBUTIONS), n=1)
-            problems.append(f"{where}: unknown distribution {kind!r}" + (f" (did you mean '{near[0]}'?)" if near else ""))
+            hint = f" (did you mean '{near[0]}'?)" if near else ""
+            problems.append(f"{where}: unknown distribution {kind!r}{hint}")
             return None
         n = DISTRIBUTIONS[kind]
         if not isinstance(args, list) or (n is not None and len(args) != n) or not args:
@@ -195,8 +196,9 @@ def parse_study(data: Any, source: str, runs_override: int | None = None) -> Stu
 
     def get(key: str, kind: type, default: Any, check: Any = None, text: str = "") -> Any:
         v = data.get(key, default)
+        number = isinstance(v, (int, float)) and not isinstance(v, bool)
         if v is None or (kind is int and (not isinstance(v, int) or isinstance(v, bool))) or \
-                (kind is float and (not isinstance(v, (int, float)) or isinstance(v, bool) or not math.isfinite(v))) or \
+                (kind is float and (not number or not math.isfinite(v))) or \
                 (kind is str and not isinstance(v, str)):
             problems.append(f"{key}: expected {text or kind.__name__}, got {v!r}")
             return default

@@ -2,8 +2,8 @@
 
 AUTOPILOT_VERSION reports what ArduCopter 4.7 reports (measured) of what this vehicle does
 (MISSION_FLOAT and _INT, COMMAND_INT, MAVLINK2, PARAM_FLOAT, the SET_POSITION_TARGET messages,
-FENCE and RALLY, FTP): what QGC and MAVSDK check before they use a protocol.  AVAILABLE_MODES lists the flight modes flown here with their
-ArduCopter numbers and, where one exists, the standard mode they are.
+FENCE and RALLY, FTP): what QGC and MAVSDK check before they use a protocol.  AVAILABLE_MODES
+lists the flight modes flown here with their ArduCopter numbers and, where one exists, the standard mode they are.
 
 Energy goes out as NAMED_VALUE_FLOAT, readable without a dialect
 (``messages['NAMED_VALUE_FLOAT[E_TOT]']`` in pymavlink, ``graph

@@ -42,7 +42,8 @@ from sitl.physics.rocket import RocketState
 from sitl.physics.rocket_flight import RocketBody, rail_step
 
 NAME = "tube"
-SUMMARY = "the rocket's own motor (a thrust curve) drives it out of a launch tube; the vehicle feels the guide, friction and plume"
+SUMMARY = ("the rocket's own motor (a thrust curve) drives it out of a launch tube; "
+           "the vehicle feels the guide, friction and plume")
 #: The tube phase is integrated with this step (s).
 TUBE_DT_S = 1e-4
 
