@@ -23,12 +23,13 @@ import json
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
 #: held-out evaluation seeds start here; training seeds are drawn below it
 HELD_OUT_SEED = 10_000_000
-ENV_KWARGS = {"episode_s": 6.0, "launch_time_s": {"uniform": [0.5, 1.5]}}
+ENV_KWARGS: dict[str, Any] = {"episode_s": 6.0, "launch_time_s": {"uniform": [0.5, 1.5]}}
 N_FEATURES = 13  # 12 features and a bias
 
 

@@ -115,7 +115,8 @@ def _seed(text: str) -> int:
 
 def _apply_settings(sim: Simulation, settings: list[Setting], unknown_ok: bool) -> tuple[list[str], list[str]]:
     """Set each value; returns (problems, names the vehicle does not have)."""
-    problems, unknown = [], []
+    problems: list[str] = []
+    unknown: list[str] = []
     for s in settings:
         if s.name not in sim.params:
             close = difflib.get_close_matches(s.name, sim.params.names, 1)

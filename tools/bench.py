@@ -55,6 +55,7 @@ import statistics
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from sitl.config import load_vehicle
 from sitl.physics.model import QuadModel, VehicleState, step
@@ -365,7 +366,7 @@ def main(argv: list[str] | None = None) -> int:
     def want(name: str) -> bool:
         return sections is None or name in sections
 
-    out: dict[str, object] = {"python": platform.python_version(), "machine": platform.machine()}
+    out: dict[str, Any] = {"python": platform.python_version(), "machine": platform.machine()}
     if want("physics"):
         print(f"physics alone, 1 kHz, {args.sim_seconds:g} s simulated, best of {args.repeats} ...", flush=True)
         out.update(bench_physics(args.sim_seconds, args.repeats))

@@ -86,10 +86,10 @@ def fly(args: argparse.Namespace) -> dict:
     pwm = [1000] * 4 + [1500] * 4 + [1000] + [1500] * 7   # SERVO9 (the launcher) low
     rate = args.rate
     frame = 0
-    t_launch = None
+    t_launch: float | None = None
     hover_alt: list[float] = []
     after: list[tuple[float, float, float, float]] = []   # t, alt, tilt, horizontal distance
-    launch_pos = None
+    launch_pos: tuple[float, float, float] = (0.0, 0.0, 0.0)  # set with t_launch
     doc = link.exchange(servo_packet(frame, rate, pwm))
     t0_s = doc["timestamp"]
     wall0 = time.monotonic()
@@ -123,7 +123,7 @@ def fly(args: argparse.Namespace) -> dict:
         frame += 1
         doc = link.exchange(servo_packet(frame, rate, pwm))
     wall_s = time.monotonic() - wall0
-    if not after:
+    if not after or t_launch is None:
         raise RuntimeError("the flight ended before the launch (raise --after or lower --hover)")
     launch_alt = hover_alt[-1]
     min_alt = min(a for _, a, _, _ in after)

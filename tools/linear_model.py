@@ -53,7 +53,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"hover linearisation, m = {mass:g} kg, frame {args.frame}, state of Eq. 34\n")
     _print_matrix("A", lin.A, STATE_NAMES, STATE_NAMES)
     _print_matrix("B", lin.B, STATE_NAMES, INPUT_NAMES)
-    diag = tuple(body.inertia_kgm2[i][i] for i in range(3))
+    inertia = body.inertia_kgm2
+    diag = (inertia[0][0], inertia[1][1], inertia[2][2])
     printed = study_printed_model(mass, diag, body.gravity_mps2)
     for name, ours, theirs in (("A", lin.A, printed.A), ("B", lin.B, printed.B)):
         cols = STATE_NAMES if name == "A" else INPUT_NAMES

@@ -46,7 +46,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"log_telemetry: {exc}", file=sys.stderr)
         return 1
     print()
-    span = "" if summary.first_s is None else f", {summary.last_s - summary.first_s:.1f} s of vehicle time"
+    span = "" if summary.first_s is None or summary.last_s is None else \
+        f", {summary.last_s - summary.first_s:.1f} s of vehicle time"
     print(f"{summary.messages} messages in {summary.wall_s:.1f} s{span}; files in {args.out}:")
     for name, n in summary.rows.items():
         print(f"  {name}.csv: {n} rows")

@@ -54,11 +54,14 @@ def drone_launch(vehicle: str, plot: Path | None, as_json: bool) -> int:
     sim.run_for(2.0)
     out = sim.launch(0.0)
     if not out.accepted:
-        print(f"rocket_flight: launch refused: {out.refusal.reason}", file=sys.stderr)
+        print(f"rocket_flight: launch refused: {out.reason}", file=sys.stderr)
         return 1
+    r = out.report
+    assert r is not None  # an accepted launch has its report
     p0 = sim.state.pos_ned_m
-    rocket_path, vehicle_path = [], []
-    while not sim.launch_monitor.report.complete and sim.t_s < 600:
+    rocket_path: list[tuple[float, float]] = []
+    vehicle_path: list[tuple[float, float, float]] = []
+    while not r.complete and sim.t_s < 600:
         sim.run_for(0.01)
         if sim.rocket is not None and sim.rocket.in_flight:
             rp = sim.rocket.pos_ned_m
@@ -67,7 +70,6 @@ def drone_launch(vehicle: str, plot: Path | None, as_json: bool) -> int:
             s = sim.state
             vehicle_path.append((len(vehicle_path) * 0.01, math.dist(s.pos_ned_m, p0),
                                  math.degrees(abs(s.euler_rad()[1]))))
-    r = sim.launch_monitor.report
     summary = {"tube_exit_speed_mps": r.rocket_speed_mps, "tube_time_s": r.tube_exit_s,
                "tube_peak_thrust_n": r.tube_peak_thrust_n, "vehicle_impulse_ns": r.launcher_impulse_ns,
                "vehicle_recoil_mps": r.quad_speed_mps, "vehicle_max_pitch_change_deg": r.max_pitch_excursion_deg,
@@ -76,7 +78,7 @@ def drone_launch(vehicle: str, plot: Path | None, as_json: bool) -> int:
                "rocket_max_mach": r.rocket_max_mach, "rocket_flight_time_s": r.rocket_flight_time_s,
                "rocket_impact_ned_m": r.rocket_impact_ned_m, "rocket_range_m": r.rocket_range_m}
     print(f"{cfg.name}: {cfg.vehicle.rocket.motor.designation} fired from the 50 m hover: "
-          f"out of the tube at {r.rocket_speed_mps:.1f} m/s after {r.tube_exit_s * 1000:.0f} ms; the vehicle "
+          f"out of the tube at {r.rocket_speed_mps:.1f} m/s after {(r.tube_exit_s or 0.0) * 1000:.0f} ms; the vehicle "
           f"felt {r.launcher_impulse_ns:.2f} N·s ({r.quad_speed_mps:.2f} m/s), "
           f"pitched {r.max_pitch_excursion_deg:.1f}°, "
           f"lost {r.max_altitude_loss_m:.2f} m; the rocket reached {r.rocket_apogee_m:.0f} m at up to "

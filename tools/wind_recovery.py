@@ -41,14 +41,16 @@ def fly(velocity_mps: float, wind_mps: float, turbulence_mps: float, seed: int, 
     p0 = sim.state.pos_ned_m
     out = sim.launch(velocity_mps, model=model)
     if not out.accepted:
-        raise SystemExit(f"wind_recovery: launch refused: {out.refusal.reason}")
+        raise SystemExit(f"wind_recovery: launch refused: {out.reason}")
     trace = []
     for i in range(int(seconds * 100)):
         sim.run_for(0.01)
         s = sim.state
         trace.append(((i + 1) * 0.01, math.dist(s.pos_ned_m, p0), tilt_deg(s.q_wxyz)))
-    sim.run_until(lambda x: x.launch_monitor.report.complete, 60.0)
-    return {"trace": trace, "report": sim.launch_monitor.report, "crashed": sim.crashed}
+    report = out.report
+    assert report is not None  # an accepted launch has its report
+    sim.run_until(lambda _sim: report.complete, 60.0)
+    return {"trace": trace, "report": report, "crashed": sim.crashed}
 
 
 def main(argv: list[str] | None = None) -> int:

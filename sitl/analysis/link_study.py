@@ -188,7 +188,7 @@ class LaunchProbe:
         if self.function == "acceleration":
             return r.accel_along_mps2
         if self.function == "recoil-speed":
-            return r.max_speed_1s_mps - self.target
+            return None if r.max_speed_1s_mps is None else r.max_speed_1s_mps - self.target
         return r.report.get("LR_ALTLOSS", math.nan) - self.target
 
 

@@ -9,6 +9,7 @@ the thesis (``tests/data/thesis_tables.json``).
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -42,7 +43,7 @@ class IterationTable:
 
     name: str
     bisection: BisectionResult
-    rows: list[list[float]]          # [iteration, v_r, value]
+    rows: list[list[float]]          # [iteration, v_r, value] (value NaN where f is undefined)
     printed: list[list[float]]
 
     def max_deviation(self) -> float:
@@ -71,7 +72,7 @@ def iteration_table(name: str, fn: Callable[[float], object], printed: dict[str,
     """The study's bisection of ``fn`` on its bracket, as Table 4 / 8 lists it."""
     p = printed["parameters"]["bisection"]
     res = bisect(fn, float(p["lower"]), float(p["upper"]), float(p["tolerance"]), rule="thesis")
-    rows = [[it.iteration, it.midpoint, it.value] for it in res.iterations]
+    rows = [[it.iteration, it.midpoint, math.nan if it.value is None else it.value] for it in res.iterations]
     return IterationTable(name, res, rows, printed[name]["rows"])
 
 

@@ -17,6 +17,7 @@ import os
 import socket
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 from sitl.autopilot.mission.files import load_mission_file
 from sitl.autopilot.modes import ModeId
@@ -99,14 +100,16 @@ def soak(sim_seconds: float, mission_path: str, sample_every_s: float = 60.0) ->
         while (sim.t_us - t0_sim) < sim_seconds * 1e6:
             sim.reset("ground")
             ap = sim.autopilot
+            assert ap is not None  # the soak flies the autopilot
             ap.load_mission(mission)
             ap.set_mode(ModeId.GUIDED)
             ap.arm()
             if ap.start_mission().ok:
                 run(400.0, lambda ap=ap: not ap.armed)
                 rep.missions_completed += int(not ap.armed and sim.state.landed)
-            for name, kwargs, hold in (("hover50", {}, 20.0),
-                                       ("hover50", {"model": "thesis", "thesis_window_s": 1.0}, 30.0)):
+            launches: tuple[tuple[str, dict[str, Any], float], ...] = (
+                ("hover50", {}, 20.0), ("hover50", {"model": "thesis", "thesis_window_s": 1.0}, 30.0))
+            for name, kwargs, hold in launches:
                 sim.reset(name)
                 run(0.5)
                 if sim.launch(60.0 if not kwargs else 57.5, **kwargs).accepted:

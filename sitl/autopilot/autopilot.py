@@ -310,8 +310,8 @@ class Autopilot(Commander):
         tilt0 = tilt_deg(self.state.q_wxyz)  # before the jump: the estimate of the pre-launch attitude
         if jump is not None:
             before, after = jump
-            self.estimator.jump(before.q_wxyz, after.q_wxyz,
-                                tuple(a - b for a, b in zip(after.vel_ned_mps, before.vel_ned_mps)))
+            va, vb = after.vel_ned_mps, before.vel_ned_mps
+            self.estimator.jump(before.q_wxyz, after.q_wxyz, (va[0] - vb[0], va[1] - vb[1], va[2] - vb[2]))
         self.launch.begin(t_us, point, open_loop_us, tilt0)
         self.cascade.reset()
 
@@ -403,7 +403,7 @@ class Autopilot(Commander):
         new = self.fence.check(self.state.pos_ned_m, self.home_ned, self.armed, self.now_us // 1000)
         if not new:
             return
-        names = ", ".join(b.name.lower().replace("_", " ") for b in Breach if b and b in new)
+        names = ", ".join(str(b.name).lower().replace("_", " ") for b in Breach if b and b in new)
         flying = self.armed and not self.landed
         action = self.params.get_int("FENCE_ACTION")
         if not flying or action == 0 or self.fence.state.action_taken:

@@ -72,9 +72,15 @@ class Commander:
     _liftoff: bool
     _idle_since_us: int | None
 
-    # Provided by Autopilot:
-    landed: bool
-    mode_id: ModeId
+    # Provided by Autopilot (properties there):
+    @property
+    def landed(self) -> bool:
+        raise NotImplementedError
+
+    @property
+    def mode_id(self) -> ModeId:
+        raise NotImplementedError
+
     _call_mode: Callable
     _disarm: Callable[[str], None]
     _apply_failsafe: Callable[["FailsafeAction | None"], None]

@@ -44,8 +44,12 @@ class MissionRunner(Protocol):
     """What AUTO needs of the mission executor (see :mod:`sitl.autopilot.mission.executor`)."""
 
     finished: bool
-    landing: bool
-    destination: Vec3 | None
+
+    @property
+    def landing(self) -> bool: ...
+
+    @property
+    def destination(self) -> Vec3 | None: ...
 
     def ready(self) -> bool: ...
 

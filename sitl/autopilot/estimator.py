@@ -38,7 +38,7 @@ from sitl.core.history import History
 from sitl.core.params import INT8, ParamDef
 from sitl.physics.sensors import FIX_3D, MAG_NED_GAUSS, Readings
 
-PARAMS = (
+PARAMS: tuple[ParamDef, ...] = (
     ParamDef("AHRS_EKF_TYPE", 3, 0, 10, "", "Navigation: 2 or 3 the estimator, 10 the simulator's truth",
              ptype=INT8),
     ParamDef("FS_EKF_ACTION", 1, 1, 3, "", "Estimate failsafe: 1 LAND, 2 ALT_HOLD, 3 LAND even in STABILIZE",

@@ -88,7 +88,7 @@ predict_fn: Callable = predict
 ENGINE = "python"
 if os.environ.get("SITL_ESTIMATOR", "") != "python":
     try:
-        from sitl.autopilot._estimator import predict as predict_fn  # noqa: F401 - the compiled twin
+        from sitl.autopilot._estimator import predict as predict_fn  # type: ignore[no-redef]  # noqa: F401 - the twin
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): the same filter, slower
         pass

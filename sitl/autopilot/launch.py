@@ -139,7 +139,7 @@ class LaunchSequencer:
 
     def reset(self) -> None:
         """Forget any launch (scenario reset)."""
-        self.__init__()
+        LaunchSequencer.__init__(self)
 
 
 def launch_overrides(model_code: float, recoil_fraction: float, pulse_s: float,

@@ -11,10 +11,10 @@ from __future__ import annotations
 
 import math
 
+from sitl.autopilot.context import ParamReader
 from sitl.autopilot.mission.items import MissionItem, altitude_down_m, item_position_ned
 from sitl.core.frames import Vec3
 from sitl.core.geo import LocalFrame
-from sitl.core.params import ParamStore
 
 #: MAV_CMD_NAV_RALLY_POINT
 NAV_RALLY_POINT = 5100
@@ -30,7 +30,7 @@ def rally_points_ned(items: list[MissionItem], local: LocalFrame, home_ned_m: Ve
     return out
 
 
-def return_point(pos_ned_m: Vec3, home_ned_m: Vec3, rally_ned_m: list[Vec3], params: ParamStore) -> Vec3 | None:
+def return_point(pos_ned_m: Vec3, home_ned_m: Vec3, rally_ned_m: list[Vec3], params: ParamReader) -> Vec3 | None:
     """The rally point RTL should go to, or None for home."""
     if not rally_ned_m:
         return None

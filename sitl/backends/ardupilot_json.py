@@ -155,7 +155,7 @@ class JsonBackend:
         sim.throttle = throttle
         sim.armed = throttle != _STOPPED  # ArduPilot arms by spinning the motors
         launcher = sim.launcher
-        if launcher.triggered(fields[3:], []):
+        if launcher.triggered(fields[3:], ()):
             sim.fire_launcher(f"SERVO{launcher.params.get_int('LNCH_SERVO_CH')}")
         n = (self._base_us + int(round(self.t_frame_s * 1e6)) - sim.t_us + self._half_dt_us) // sim.dt_us
         if n > 0:

@@ -108,7 +108,7 @@ def _validate_field(path: str, v: Any, f: Field, errors: list[str]) -> Any:
         if not isinstance(v, (list, tuple)):
             errors.append(f"{path}: expected a list of [x, y] pairs, got {v!r}")
             return None
-        rows = []
+        rows: list[tuple[float, float]] = []
         for i, row in enumerate(v):
             if not isinstance(row, (list, tuple)) or len(row) != 2:
                 errors.append(f"{path}[{i}]: expected a pair [x, y], got {row!r}")
@@ -126,15 +126,15 @@ def _validate_field(path: str, v: Any, f: Field, errors: list[str]) -> Any:
         if not isinstance(v, Mapping):
             errors.append(f"{path}: expected a mapping of parameter names to numbers, got {v!r}")
             return None
-        out = {}
+        params: dict[str, float] = {}
         for name, value in v.items():
             if not isinstance(name, str):
                 errors.append(f"{path}: parameter name {name!r} is not a string")
                 continue
             x = _check_number(f"{path}.{name}", value, Field("float"), errors)
             if x is not None:
-                out[name] = x
-        return out
+                params[name] = x
+        return params
     raise AssertionError(f"unknown field kind {f.kind}")
 
 
@@ -187,7 +187,7 @@ def deep_merge(base: Mapping[str, Any], override: Mapping[str, Any]) -> dict[str
 
 
 
-POSITIVE = dict(gt=0.0)
+POSITIVE: dict[str, Any] = {"gt": 0.0}
 
 VEHICLE_SCHEMA = Section({
     "schema_version": Field("int", choices=(1,), doc="always 1"),

@@ -158,7 +158,8 @@ class LaunchRecoveryEnv(gym.Env):
         self._launched_us = None
         self.launch_refusal = None
         self._setpoint = sim.state.pos_ned_m
-        self._yaw_sp = sim.autopilot.yaw_target  # type: ignore[union-attr]
+        assert sim.autopilot is not None  # made with one
+        self._yaw_sp = sim.autopilot.yaw_target
         if self._launch_us == 0:
             self._fire()
         return self._observe(), self._info()
@@ -240,7 +241,8 @@ class LaunchRecoveryEnv(gym.Env):
 
     def _current_setpoint(self) -> tuple[float, float, float]:
         """What the autopilot holds (kept through an open-loop window, when it asks for nothing)."""
-        target = self.sim.autopilot.last_target  # type: ignore[union-attr]
+        ap = self.sim.autopilot
+        target = ap.last_target if ap is not None else None
         if target is not None:
             self._setpoint = target.pos_ned_m
             self._yaw_sp = target.yaw_rad
@@ -253,8 +255,9 @@ class LaunchRecoveryEnv(gym.Env):
         state = sim.state if self.observe_truth else ap.state
         if sp is None:
             sp = self._current_setpoint()
-        launched = self._launched_us is not None and self.launch_refusal is None
-        t_launch = (sim.t_us - self._launched_us) * 1e-6 if launched else 0.0  # type: ignore[operator]
+        launched_us = self._launched_us if self.launch_refusal is None else None
+        t_launch = 0.0 if launched_us is None else (sim.t_us - launched_us) * 1e-6
+        launched = launched_us is not None
         phase = observation.PHASE[ap.launch.phase] if launched else 0.0
         return observation.observe(state, sp, self._yaw_sp, t_launch, phase, sim.throttle)
 

@@ -70,9 +70,9 @@ class EpisodeSource:
                            "launch_time_s", problems)
         if q is not None and not _within(q, 0.0, 600.0):
             problems.append(f"launch_time_s: must lie within 0..600 s, got {q.kind} {list(q.args)}")
-        if problems:
+        if problems or q is None:
             raise StudyError("<environment>", problems)
-        self.launch_time: Quantity = q  # type: ignore[assignment]
+        self.launch_time: Quantity = q
 
     def vehicle_path(self) -> Path:
         """The study's vehicle file (a shipped name, or a path relative to the study file)."""

@@ -269,11 +269,11 @@ class VehicleClient:
                 break
         if count is None:
             raise ClientError("no MISSION_COUNT")
-        items = []
+        items: list[Any] = []
         for seq in range(count.count):
             for _ in range(retries):
                 mav.mission_request_int_send(self.target_system, self.target_component, seq, mission_type)
-                it = self.recv("MISSION_ITEM_INT", retry_s, lambda m, seq=seq: m.seq == seq)
+                it = self.recv("MISSION_ITEM_INT", retry_s, _has_seq(seq))
                 if it is not None:
                     items.append(it)
                     break
@@ -299,12 +299,17 @@ class VehicleClient:
         return m.param_value
 
 
+def _has_seq(seq: int) -> Callable[[Any], bool]:
+    """A condition for :meth:`VehicleClient.recv`: the message's ``seq`` is ``seq``."""
+    return lambda m: bool(m.seq == seq)
+
+
 def mission_item(seq: int, frame: int, command: int, params: tuple = (0, 0, 0, 0),
                  lat_deg: float = 0.0, lon_deg: float = 0.0, alt_m: float = 0.0, current: int = 0,
                  autocontinue: int = 1) -> Any:
     """A MISSION_ITEM_INT (x, y in degrees for global frames, metres for local ones)."""
-    return item_to_message(MissionItem(seq, frame, command, *params, lat_deg, lon_deg, alt_m, current,
-                                       autocontinue))
+    return item_to_message(MissionItem.from_params(seq, frame, command, (*params, lat_deg, lon_deg, alt_m),
+                                                   current, autocontinue))
 
 
 def mission_items_to_messages(items: Iterable[MissionItem]) -> list[Any]:

@@ -28,7 +28,7 @@ MAV_CMD_LAUNCH = MAV.MAV_CMD_USER_1  # 31010
 MAV_CMD_RESET = MAV.MAV_CMD_USER_2   # 31011
 
 
-class Codec(MAV.MAVLink):
+class Codec(mavlink2.MAVLink):
     """pymavlink's MAVLink object with signature checking in the safe order.
 
     pymavlink records a stream's time stamp *before* it checks the signature, so
@@ -64,7 +64,7 @@ def new_codec(sysid: int, compid: int = COMPONENT_AUTOPILOT) -> Codec:
     return codec
 
 
-def reset_parser(codec: "MAV.MAVLink") -> None:
+def reset_parser(codec: "mavlink2.MAVLink") -> None:
     """Forget partial bytes: each UDP datagram is parsed on its own, so a truncated
     frame in one datagram cannot swallow the start of the next."""
     codec.buf = bytearray()

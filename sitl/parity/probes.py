@@ -31,7 +31,7 @@ import math
 import struct
 import time
 from collections import deque
-from typing import Any, Callable
+from typing import Any, Callable, Sequence
 
 from sitl.mavlink import param_pack
 from sitl.mavlink.dialect import MAV
@@ -440,7 +440,7 @@ def probe_hostile(c: Conversation, obs: Observations) -> None:
 
 
 def probe_commands(c: Conversation, obs: Observations, state: str,
-                   extra: list[tuple[str, int, tuple[float, ...]]] = ()) -> None:
+                   extra: Sequence[tuple[str, int, tuple[float, ...]]] = ()) -> None:
     out = obs.setdefault("commands", {})
     # A motor test or a calibration disarms ArduCopter, which then refuses a take-off for a while:
     # disarmed only.
@@ -583,7 +583,7 @@ def _upload(c: Conversation, items: list[Any], mtype: int) -> list[str]:
     end = time.monotonic() + 10.0
     while time.monotonic() < end:
         m = c.client.recv(["MISSION_REQUEST_INT", "MISSION_REQUEST", "MISSION_ACK"], 1.0,
-                          lambda m, mtype=mtype: getattr(m, "mission_type", 0) == mtype)
+                          lambda m: getattr(m, "mission_type", 0) == mtype)  # noqa: B023 - used at once
         if m is None:
             seq.append("(silence)")
             break
@@ -600,13 +600,13 @@ def _upload(c: Conversation, items: list[Any], mtype: int) -> list[str]:
 def _download(c: Conversation, mtype: int) -> list[str]:
     mav = c.client.conn.mav
     mav.mission_request_list_send(c.sysid, 1, mtype)
-    m = c.client.recv("MISSION_COUNT", 2.0, lambda m, mtype=mtype: getattr(m, "mission_type", 0) == mtype)
+    m = c.client.recv("MISSION_COUNT", 2.0, lambda m: getattr(m, "mission_type", 0) == mtype)  # noqa: B023 - used at once
     if m is None:
         return ["(no MISSION_COUNT)"]
     seq = [f"MISSION_COUNT {m.count}"]
     for i in range(m.count):
         mav.mission_request_int_send(c.sysid, 1, i, mtype)
-        it = c.client.recv("MISSION_ITEM_INT", 2.0, lambda x, i=i: x.seq == i)
+        it = c.client.recv("MISSION_ITEM_INT", 2.0, lambda x: x.seq == i)  # noqa: B023 - used at once, in the loop
         seq.append("(none)" if it is None else f"MISSION_ITEM_INT {it.seq} cmd {it.command}")
     mav.mission_ack_send(c.sysid, 1, MAV.MAV_MISSION_ACCEPTED, mtype)
     return seq
@@ -641,7 +641,7 @@ def probe_missions(c: Conversation, obs: Observations) -> None:
             out[f"{label}: DO_SET_MISSION_CURRENT 99"] = c.command(MAV.MAV_CMD_DO_SET_MISSION_CURRENT, 99,
                                                                    wait_text_s=0.0)["result"]
         mav.mission_clear_all_send(c.sysid, 1, mtype)
-        a = c.client.recv("MISSION_ACK", 2.0, lambda m, mtype=mtype: getattr(m, "mission_type", 0) == mtype)
+        a = c.client.recv("MISSION_ACK", 2.0, lambda m: getattr(m, "mission_type", 0) == mtype)  # noqa: B023 - used at once
         out[f"{label}: clear"] = None if a is None else a.type
         out[f"{label}: download after clear"] = _download(c, mtype)
     # Errors.
@@ -707,7 +707,7 @@ def probe_qgc(c: Conversation, obs: Observations) -> None:
     for name in ("RCMAP_ROLL", "RCMAP_PITCH", "RCMAP_YAW", "RCMAP_THROTTLE", "FRAME_CLASS", "COMPASS_DEV_ID",
                  "COMPASS_USE", "COMPASS_OFS_X", "INS_ACCOFFS_X"):
         mav.param_request_read_send(c.sysid, 1, name.encode(), -1)
-        reply = c.client.recv("PARAM_VALUE", 2.0, lambda m, name=name: m.param_id == name)
+        reply = c.client.recv("PARAM_VALUE", 2.0, lambda m: m.param_id == name)  # noqa: B023 - used at once
         out[f"setup page reads {name}"] = reply is not None
     popups = [text for n, sev, text in c.texts if n > t0 and sev <= MAV.MAV_SEVERITY_ERROR
               and not text.lower().startswith(("prearm", "preflight"))]

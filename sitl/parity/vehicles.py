@@ -30,7 +30,7 @@ class ParityVehicle:
     name: str
     client: VehicleClient
     speedup: float
-    _stop: Callable[[], None]
+    _stop: Callable[[], object]
     console: Callable[[], str]
     #: the vehicle's process still runs
     alive: Callable[[], bool] = lambda: True

@@ -206,7 +206,8 @@ py_specific_force = specific_force
 ENGINE = "python"
 if os.environ.get("SITL_KERNEL", "") != "python":
     try:
-        from sitl.physics._kernel import rk4_step, rk4_steps, specific_force  # noqa: F811 - the compiled twins
+        # The compiled twins replace the references of the same names (the no-redef is the point).
+        from sitl.physics._kernel import rk4_step, rk4_steps, specific_force  # type: ignore[no-redef]  # noqa: F811
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): same physics, slower
         pass

@@ -154,9 +154,11 @@ def synthetic(designation: str, total_impulse_ns: float, burn_time_s: float, pro
     if not (total_impulse_ns > 0 and burn_time_s > 0 and 0 < propellant_kg < total_kg):
         raise MotorError("a synthetic motor needs a positive impulse and burn time, 0 < propellant < total mass")
     b = burn_time_s
-    rel = {"flat": [(0, 0), (0.05, 1), (0.95, 1), (1, 0)],
+    shapes: dict[str, list[tuple[float, float]]] = {
+           "flat": [(0, 0), (0.05, 1), (0.95, 1), (1, 0)],
            "progressive": [(0, 0), (0.05, 0.6), (0.95, 1.4), (1, 0)],
-           "regressive": [(0, 0), (0.05, 1.4), (0.95, 0.6), (1, 0)]}[shape]
+           "regressive": [(0, 0), (0.05, 1.4), (0.95, 0.6), (1, 0)]}
+    rel = shapes[shape]
     # Scale so the curve's trapezoidal impulse is exactly the total impulse.
     unit = sum(0.5 * (rel[i][1] + rel[i - 1][1]) * (rel[i][0] - rel[i - 1][0]) for i in range(1, len(rel))) * b
     k = total_impulse_ns / unit

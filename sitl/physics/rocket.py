@@ -52,11 +52,14 @@ def rocket_step(state: RocketState, dt_s: float, mass_kg: float, drag_area_m2: f
         a = _accel((vel[0] - wn, vel[1] - we, vel[2] - wd), k, gravity_mps2)
         return vel, a
 
+    def ax(x: Vec3, c: float, d: Vec3) -> Vec3:
+        return (x[0] + c * d[0], x[1] + c * d[1], x[2] + c * d[2])
+
     h = 0.5 * dt_s
     k1p, k1v = f(p, v)
-    k2p, k2v = f(tuple(a + h * b for a, b in zip(p, k1p)), tuple(a + h * b for a, b in zip(v, k1v)))
-    k3p, k3v = f(tuple(a + h * b for a, b in zip(p, k2p)), tuple(a + h * b for a, b in zip(v, k2v)))
-    k4p, k4v = f(tuple(a + dt_s * b for a, b in zip(p, k3p)), tuple(a + dt_s * b for a, b in zip(v, k3v)))
+    k2p, k2v = f(ax(p, h, k1p), ax(v, h, k1v))
+    k3p, k3v = f(ax(p, h, k2p), ax(v, h, k2v))
+    k4p, k4v = f(ax(p, dt_s, k3p), ax(v, dt_s, k3v))
     s = dt_s / 6.0
     p1 = tuple(a + s * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(p, k1p, k2p, k3p, k4p))
     v1 = tuple(a + s * (b + 2 * c + 2 * d + e) for a, b, c, d, e in zip(v, k1v, k2v, k3v, k4v))

@@ -19,7 +19,7 @@ estimator (:mod:`sitl.autopilot.estimator`) and the telemetry read.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import NamedTuple, Sequence
 
 from sitl.core.frames import Quat, Vec3
 from sitl.physics import atmosphere
@@ -85,7 +85,7 @@ class Readings(NamedTuple):
 
 
 def imu_reading(specific_force_frd: Vec3, omega_frd: Vec3, accel_bias: Vec3, gyro_bias: Vec3,
-                accel_sigma: float, gyro_sigma_radps: float, normals: tuple[float, ...] | None) -> ImuReading:
+                accel_sigma: float, gyro_sigma_radps: float, normals: Sequence[float] | None) -> ImuReading:
     """The IMU's reading; ``normals`` (6 draws) only when a σ is non-zero."""
     f, w = specific_force_frd, omega_frd
     if normals is None:
@@ -105,7 +105,7 @@ def baro_reading(altitude_amsl_m: float, sigma_m: float, glitch_m: float, normal
 
 def gps_reading(t_us: int, pos_ned_m: Vec3, vel_ned_mps: Vec3, sigma_m: float, glitch_ne_m: Vec3,
                 glitch_deg: tuple[float, float], satellites: int, locked: bool,
-                normals: tuple[float, ...] | None) -> GpsReading:
+                normals: Sequence[float] | None) -> GpsReading:
     """A solution for the (already delayed) true position and velocity."""
     p, v, g = pos_ned_m, vel_ned_mps, glitch_ne_m
     if normals is not None:
@@ -116,7 +116,7 @@ def gps_reading(t_us: int, pos_ned_m: Vec3, vel_ned_mps: Vec3, sigma_m: float, g
                       satellites if locked else 0, glitch_deg)
 
 
-def mag_reading(q_wxyz: Quat, sigma_gauss: float, normals: tuple[float, ...] | None) -> Vec3:
+def mag_reading(q_wxyz: Quat, sigma_gauss: float, normals: Sequence[float] | None) -> Vec3:
     """The compass: the earth's field in the body frame, plus noise."""
     # Rᵀ m, written out (this runs at 400 Hz).
     w, x, y, z = q_wxyz

@@ -16,6 +16,7 @@ mission) and, if chosen, a relay (``LNCH_RELAY``).  The output crossing
 from __future__ import annotations
 
 from dataclasses import replace
+from typing import Sequence
 
 from sitl.core.params import INT8, INT16, ParamDef, ParamStore
 from sitl.physics import recoil
@@ -66,19 +67,19 @@ class Launcher:
         """Forget the trigger's last state (a scenario reset)."""
         self._armed_trigger = False
 
-    def _on(self, servo_us: list[int], relays: list[bool]) -> bool:
+    def _on(self, servo_us: Sequence[int], relays: Sequence[bool]) -> bool:
         """The launcher's servo output or relay is on now."""
         ch, pwm, relay = self._wiring
         return (0 < ch <= len(servo_us) and servo_us[ch - 1] >= pwm) or (0 <= relay < len(relays) and relays[relay])
 
-    def triggered(self, servo_us: list[int], relays: list[bool]) -> bool:
+    def triggered(self, servo_us: Sequence[int], relays: Sequence[bool]) -> bool:
         """True once each time the launcher's servo output or relay turns on (a rising edge)."""
         on = self._on(servo_us, relays)
         fire = on and not self._armed_trigger
         self._armed_trigger = on
         return fire
 
-    def quiet(self, servo_us: list[int], relays: list[bool]) -> bool:
+    def quiet(self, servo_us: Sequence[int], relays: Sequence[bool]) -> bool:
         """True when :meth:`triggered` would return False and change nothing (the output is as it was)."""
         return self._on(servo_us, relays) == self._armed_trigger
 

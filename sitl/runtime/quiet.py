@@ -82,7 +82,7 @@ quiet_ticks: Any = None
 ENGINE = "off"
 if os.environ.get("SITL_QUIET", "") != "off":
     try:
-        from sitl.runtime._quiet import quiet_ticks  # noqa: F811 - the compiled loop
+        from sitl.runtime._quiet import quiet_ticks  # type: ignore[no-redef]  # noqa: F811 - the compiled loop
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): every tick runs in Python
         pass
@@ -116,13 +116,13 @@ def why_not(sim: Any) -> str | None:
     if ap.mode_id is not ModeId.GUIDED:
         return f"mode {ap.mode_id.name}"
     guided = ap.mode
-    if guided.velocity is not None:  # type: ignore[attr-defined]
+    if guided.velocity is not None:
         return "a velocity setpoint"
     phase = ap.launch.phase
     if phase is LaunchPhase.OPEN_LOOP:
         return "a launch's open-loop window"
     if phase is LaunchPhase.RECOVERING:
-        if ap.launch.point is None or not guided.holding(ap.launch.point):  # type: ignore[attr-defined]
+        if ap.launch.point is None or not guided.holding(ap.launch.point):
             return "GUIDED has yet to turn to the recovery point"
     if ap.yaw.active or ap.pending_launch is not None or t <= ap.now_us:
         return "a heading goal, a pending launch or no time since the last tick"
@@ -188,7 +188,7 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
             estimator_mod.BARO_K1, estimator_mod.BARO_K2, estimator_mod.BARO_K3, sh[0], sh[1], sh[2], sh[3])
     ld = ap.land_detector
     guided = ap.mode
-    path = guided.path  # type: ignore[attr-defined]
+    path = guided.path
     carried = (*est.omega, *est.accel_ned, est._baro_innov, _stamp(ld._since_us), _stamp(ap.launch._inside_since_us),
                path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0,
                float(sim._last_battery_us))
@@ -204,7 +204,7 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     point = seq.point if recovering and seq.point is not None else (0.0, 0.0, 0.0)
     launch_c = (1.0 if recovering else 0.0, *point, seq.tilt0_deg, launch.RECOVERY_RADIUS_M, launch.RECOVERY_ALT_M,
                 launch.RECOVERY_SPEED_MPS, launch.RECOVERY_TILT_DEG, launch.RECOVERY_HOLD_S)
-    hold = guided.hold  # type: ignore[attr-defined]
+    hold = guided.hold
     if path is not None:
         guided_c = (1.0, *hold, ap.yaw_target, *path.start, *path.dir, path.length_m, path.v_max, path.a_max,
                     *path.end, LEASH_M)
@@ -306,7 +306,7 @@ def _write_back(sim: Any, out: tuple, estimating: bool, sens_rows: bytes, est_ro
     carried = out[12]
     ap.land_detector._since_us = _unstamp(carried[0])
     ap.launch._inside_since_us = _unstamp(carried[1])
-    path = ap.mode.path  # type: ignore[attr-defined]
+    path = ap.mode.path
     if path is not None:
         path.s_m, path.speed_mps = carried[2], carried[3]
     tg = out[11]

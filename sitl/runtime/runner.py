@@ -145,10 +145,11 @@ class Runner:
         sim = self.sim
         dt_us = sim.dt_us
         end_us = None if duration_s is None else sim.t_us + int(duration_s * 1e6)
-        fast = self.clock.speedup is None
-        max_sleep_us = dt_us if fast else max(dt_us, int(MAX_SLEEP_WALL_S * self.clock.speedup * 1e6))
-        period_us = dt_us if fast else max(dt_us, min(int(self.clock.speedup / self.wake_hz * 1e6),
-                                                       int(MAX_BATCH_SIM_S * 1e6)))
+        speedup = self.clock.speedup
+        fast = speedup is None
+        max_sleep_us = dt_us if speedup is None else max(dt_us, int(MAX_SLEEP_WALL_S * speedup * 1e6))
+        period_us = dt_us if speedup is None else max(dt_us, min(int(speedup / self.wake_hz * 1e6),
+                                                                 int(MAX_BATCH_SIM_S * 1e6)))
         wall0, sim0 = wall_monotonic_s(), sim.t_us
         n = wakes = 0
         if not fast:

@@ -91,6 +91,11 @@ class LaunchOutcome:
     refusal: Refusal | None = None
     report: LaunchReport | None = None
 
+    @property
+    def reason(self) -> str:
+        """Why the launch was refused ("" when it was not)."""
+        return "" if self.refusal is None else self.refusal.reason
+
 
 
 
@@ -143,7 +148,7 @@ class Simulation:
         self.scenario = make_scenario(scenario, vehicle, home_yaw_deg)
         self._initial_state = initial_state
         self.events = EventQueue()
-        self.seed = int(np.random.SeedSequence().entropy % 2**63) if seed is None else int(seed)
+        self.seed = int(np.random.SeedSequence().generate_state(1, np.uint64)[0] >> 1) if seed is None else int(seed)
         #: the one random generator of the run; physics and sensors draw from it, nothing global
         self.rng = np.random.default_rng(self.seed)
         self.launcher = Launcher(vehicle.launcher)
@@ -504,12 +509,15 @@ class Simulation:
         push = self._push = world.push(t_us, self.model.mass.mass_kg, self.model.mass.inertia_kgm2) \
             if world.pushing else None
         if push is not None:
-            external = push if external is None else ExternalWrench(
-                tuple(a + b for a, b in zip(external.force_frd_n, push.force_frd_n)),
-                tuple(a + b for a, b in zip(external.torque_frd_nm, push.torque_frd_nm)))
+            if external is None:
+                external = push
+            else:
+                f, t, pf, pt = external.force_frd_n, external.torque_frd_nm, push.force_frd_n, push.torque_frd_nm
+                external = ExternalWrench((f[0] + pf[0], f[1] + pf[1], f[2] + pf[2]),
+                                          (t[0] + pt[0], t[1] + pt[1], t[2] + pt[2]))
         st = self.state
         wind = None if world.calm else self._sample_wind()
-        result = step(st, throttle, dt_us * 1e-6, self.model, external, wind)  # type: ignore[arg-type]
+        result = step(st, throttle, dt_us * 1e-6, self.model, external, wind)
         if result.status is StepStatus.NONFINITE:
             self._diverged()
             return False

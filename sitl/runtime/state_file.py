@@ -60,7 +60,7 @@ def _item_from_list(v: Any, where: str) -> MissionItem:
     if not isinstance(v, list) or len(v) != ITEM_FIELDS or not all(
             isinstance(x, (int, float)) and not isinstance(x, bool) for x in v):
         raise StateFileError(f"{where}: expected a list of {ITEM_FIELDS} numbers, got {v!r}")
-    return MissionItem(int(v[0]), int(v[1]), int(v[2]), *[float(x) for x in v[3:10]], int(v[10]), int(v[11]))
+    return MissionItem.from_params(int(v[0]), int(v[1]), int(v[2]), v[3:10], int(v[10]), int(v[11]))
 
 
 @dataclass

@@ -221,7 +221,7 @@ class World:
             f = (mass_kg * p.get("SIM_SHOVE_X"), mass_kg * p.get("SIM_SHOVE_Y"), mass_kg * p.get("SIM_SHOVE_Z"))
         if self._active("twist", t_us):
             a = (p.get("SIM_TWIST_X"), p.get("SIM_TWIST_Y"), p.get("SIM_TWIST_Z"))
-            tau = tuple(sum(inertia_kgm2[i][k] * a[k] for k in range(3)) for i in range(3))  # type: ignore[assignment]
+            tau = tuple(sum(inertia_kgm2[i][k] * a[k] for k in range(3)) for i in range(3))
         if f == (0.0, 0.0, 0.0) and tau == (0.0, 0.0, 0.0):
             return None
         return ExternalWrench(f, tau)

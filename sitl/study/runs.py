@@ -77,6 +77,7 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
         row.update(launched=False, recovered=False, crashed=False, sim_s=0.0)
         return row
     monitor = sim.launch_monitor
+    assert monitor is not None  # an accepted launch is watched
     # Until the vehicle's part of the report is final, on the very step, or max_duration_s.
     sim.step(-(-int(study.max_duration_s * 1e6) // sim.dt_us), until=lambda: monitor.vehicle_done)
     report = monitor.report

@@ -36,10 +36,10 @@ PARAMS = (
     ParamDef("ATC_RATE_P_MAX", 0.0, 0.0, 1080.0, "deg/s", "Maximum pitch rate target (0: no limit)"),
     ParamDef("ATC_RATE_Y_MAX", 0.0, 0.0, 1080.0, "deg/s", "Maximum yaw rate target (0: no limit)"),
     ParamDef("ATC_SLEW_YAW", 6000.0, 500.0, 18000.0, "cdeg/s", "Yaw rate of an automatic heading change"),
-    *(d for axis, (p, i, d, p_hi, i_hi, d_hi) in (("RLL", (0.135, 0.135, 0.0036, 0.5, 2.0, 0.05)),
+    *(pd for axis, (p, i, d, p_hi, i_hi, d_hi) in (("RLL", (0.135, 0.135, 0.0036, 0.5, 2.0, 0.05)),
                                                   ("PIT", (0.135, 0.135, 0.0036, 0.5, 2.0, 0.05)),
                                                   ("YAW", (0.18, 0.018, 0.0, 2.5, 1.0, 0.02)))
-      for d in (
+      for pd in (
           ParamDef(f"ATC_RAT_{axis}_P", p, 0.0, p_hi, "",
                    f"{axis} rate loop: motor output per rad/s of rate error (ArduCopter's units)"),
           ParamDef(f"ATC_RAT_{axis}_I", i, 0.0, i_hi, "", f"{axis} rate loop: integral gain (output per rad of error)"),

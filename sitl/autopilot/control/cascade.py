@@ -123,6 +123,7 @@ class ControlCascade:
                   t.roll_pitch_rad[0], t.roll_pitch_rad[1], t.thrust_fraction, t.yaw_rad, t.yaw_rate_radps,
                   nan if t.speed_h_mps is None else t.speed_h_mps, nan if t.speed_up_mps is None else t.speed_up_mps,
                   nan if t.speed_dn_mps is None else t.speed_dn_mps)
+        assert self._c_step is not None  # update() calls this only with the compiled tick
         r = self._c_step(target, (*pos, *vel, *q, *omega), self._gains, self._pid_state, self._pack_model(model),
                          dt_s, self.saturated, self._spin_min)
         self.saturated = r[4]

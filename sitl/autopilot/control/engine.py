@@ -41,7 +41,7 @@ step: Callable | None = None
 ENGINE = "python"
 if os.environ.get("SITL_CONTROL", "") != "python":
     try:
-        from sitl.autopilot.control._cascade import step  # noqa: F401 - the compiled twin
+        from sitl.autopilot.control._cascade import step  # type: ignore[no-redef]  # noqa: F401 - the twin
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): the Python cascade runs
         pass

@@ -42,7 +42,7 @@ class ControlModel:
         alloc = rotors.allocation_matrix()
         inv = np.linalg.inv(alloc)
         return cls(mass.mass_kg, mass.inertia_kgm2, vehicle.gravity_mps2, vehicle.rotor.max_thrust_n,
-                   tuple(tuple(float(x) for x in row) for row in inv),  # type: ignore[arg-type]
+                   tuple((float(r[0]), float(r[1]), float(r[2]), float(r[3])) for r in inv),
                    rate_output_gain(alloc, vehicle.rotor.max_thrust_n, mass.inertia_kgm2))
 
     @property

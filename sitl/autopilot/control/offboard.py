@@ -69,7 +69,10 @@ class Offboard:
             wrench = self._allocation(model) @ np.array([t_max * u * u for u in baseline])
             collective = float(wrench[0]) + command.collective_weight_fraction * model.weight_n
             b, inertia = model.rate_output_gain, model.inertia_kgm2
-            torque = tuple(float(wrench[i + 1]) + inertia[i][i] * b[i] * command.rpy_output[i] for i in range(3))
+            u = command.rpy_output
+            torque: Vec3 = (float(wrench[1]) + inertia[0][0] * b[0] * u[0],
+                            float(wrench[2]) + inertia[1][1] * b[1] * u[1],
+                            float(wrench[3]) + inertia[2][2] * b[2] * u[2])
         else:
             collective = command.thrust_fraction * 4.0 * model.rotor_max_thrust_n
             torque = cascade.attitude.torque(command.rates_frd_radps, omega_frd_radps, model, dt_s, cascade.saturated)

@@ -65,7 +65,7 @@ def parse_wpl(text: str, source: str = "<wpl>") -> list[MissionItem]:
             raise MissionFileError(f"{source}: line {n}: seq {seq}, expected {len(items)}")
         if seq == 0 and command == 0:
             command = 16  # Mission Planner writes its home line with command 0 (as mavwp does)
-        items.append(MissionItem(seq, frame, command, *p, current=current, autocontinue=autocontinue))
+        items.append(MissionItem.from_params(seq, frame, command, p, current=current, autocontinue=autocontinue))
     return items
 
 
@@ -92,8 +92,8 @@ def parse_plan(text: str, source: str = "<plan>") -> list[MissionItem]:
             params = [math.nan if v is None else float(v) for v in it["params"]]
             if len(params) != 7:
                 raise MissionFileError(f"{where}: params: expected 7 values")
-            items.append(MissionItem(len(items), int(it["frame"]), int(it["command"]), *params,
-                                     autocontinue=1 if it.get("autoContinue", True) else 0))
+            items.append(MissionItem.from_params(len(items), int(it["frame"]), int(it["command"]), params,
+                                                 autocontinue=1 if it.get("autoContinue", True) else 0))
         except (KeyError, TypeError, ValueError) as exc:
             raise MissionFileError(f"{where}: {exc}") from None
     return items

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass
+from typing import Sequence
 
 from sitl.core.frames import Vec3
 from sitl.core.geo import GeoPoint, LocalFrame
@@ -62,6 +63,15 @@ class MissionItem:
     z: float = 0.0
     current: int = 0
     autocontinue: int = 1
+
+    @classmethod
+    def from_params(cls, seq: int, frame: int, command: int, params: Sequence[float], current: int = 0,
+                    autocontinue: int = 1) -> "MissionItem":
+        """An item from its seven numbers in MAVLink's order (param1-4, x, y, z)."""
+        if len(params) != 7:
+            raise ValueError(f"a mission item has 7 parameters, got {len(params)}")
+        p1, p2, p3, p4, x, y, z = (float(v) for v in params)
+        return cls(seq, frame, command, p1, p2, p3, p4, x, y, z, current, autocontinue)
 
 
 def is_home_slot(items: list[MissionItem]) -> bool:

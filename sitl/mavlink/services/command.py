@@ -171,6 +171,7 @@ class CommandService(Service):
             self.duplicates += 1
             return self._ack(req.command, Outcome(Result(last[1])), inb)
         handler = self._table.get(req.command)
+        extra: list[Out]
         if handler is None:
             outcome, extra = Outcome(Result.UNSUPPORTED, ""), []
         else:
@@ -401,9 +402,9 @@ class CommandService(Service):
         outcome = ctx.launcher.launch(r.p[0], **overrides)
         if outcome.accepted:
             return Outcome(Result.ACCEPTED), []
-        ref = outcome.refusal
+        temporary = outcome.refusal is not None and outcome.refusal.temporary
         # The simulation already said why on STATUSTEXT ("Launch refused: ...").
-        return Outcome(Result.TEMPORARILY_REJECTED if ref.temporary else Result.DENIED), []
+        return Outcome(Result.TEMPORARILY_REJECTED if temporary else Result.DENIED), []
 
     def _reset(self, r: CommandRequest, inb: Inbound, ctx: Context) -> tuple[Outcome, list[Out]]:
         code = r.p[0]

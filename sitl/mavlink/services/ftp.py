@@ -93,6 +93,11 @@ def reply_payload(req: Request, opcode: int, data: bytes = b"", offset: int | No
     return list((body + data).ljust(PAYLOAD, b"\0"))
 
 
+def _ignoring_query(fn: Callable[[], bytes]) -> Callable[[str], bytes]:
+    """A file whose contents do not depend on the path's query (``?withdefaults=1``)."""
+    return lambda _query: fn()
+
+
 class VirtualFiles:
     """The read-only files (see the module docstring); each is built when it is opened."""
 
@@ -106,7 +111,7 @@ class VirtualFiles:
             "/mission.waypoints": lambda query: format_wpl(ctx.missions.items(0)).encode("utf-8"),
         }
         for name, fn in self._extra.items():
-            files["/" + name.lstrip("/")] = lambda query, fn=fn: fn()
+            files["/" + name.lstrip("/")] = _ignoring_query(fn)
         return files
 
     @staticmethod

@@ -67,8 +67,11 @@ class RecoilForce:
         if self.profile:
             force_ned, point = self.profile[min(elapsed_us // self.profile_step_us, len(self.profile) - 1)]
             f = ned_to_body(q_wxyz, force_ned)
+        elif self.force_frd_n is not None:
+            f = self.force_frd_n
         else:
-            f = self.force_frd_n if self.force_frd_n is not None else ned_to_body(q_wxyz, self.force_ned_n)
+            assert self.force_ned_n is not None  # exactly one of the two is given
+            f = ned_to_body(q_wxyz, self.force_ned_n)
         f = (f[0] * fraction, f[1] * fraction, f[2] * fraction)
         return ExternalWrench(f, cross(point, f))
 
