@@ -177,6 +177,7 @@ def bench_command_ack(n: int) -> dict[str, float]:
     finally:
         client.close()
         sp.stop()
+        sp.discard_log()
     times.sort()
     return {"command_ack_p50_ms": round(statistics.median(times), 3),
             "command_ack_p99_ms": round(times[min(len(times) - 1, int(0.99 * len(times)))], 3),
@@ -187,7 +188,8 @@ def bench_memory(sim_s: float) -> dict[str, float]:
     """Peak RSS (VmHWM) of a simulator process flying as fast as possible for ``sim_s``."""
     from sitl.mavlink.client import spawn_simulator
 
-    proc = spawn_simulator(["--scenario", "hover50", "--duration", str(sim_s)], speedup="max").process
+    sp = spawn_simulator(["--scenario", "hover50", "--duration", str(sim_s)], speedup="max")
+    proc = sp.process
     peak = 0.0
     while proc.poll() is None:
         try:
@@ -198,6 +200,7 @@ def bench_memory(sim_s: float) -> dict[str, float]:
         except OSError:
             break
         time.sleep(0.05)
+    sp.discard_log()
     return {"rss_mb": round(peak, 1)}
 
 

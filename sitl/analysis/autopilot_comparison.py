@@ -102,6 +102,9 @@ def fly_ours(case: Case, seed: int, say: Callable[[str], None]) -> Flown:
     finally:
         client.close()
         sp.stop()
+        if sp.handler_errors() and out.error is None:
+            out.error = f"the simulator logged {sp.handler_errors()} handler error(s)"
+        sp.discard_log()
     return out
 
 

@@ -13,9 +13,11 @@ import os
 import socket
 import subprocess
 import sys
+import tempfile
 import time
 from contextlib import contextmanager
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any, Callable, Iterable, Iterator
 
 os.environ.setdefault("MAVLINK20", "1")  # before pymavlink.mavutil is imported
@@ -42,13 +44,44 @@ def free_udp_port() -> int:
         return s.getsockname()[1]
 
 
+#: What the vehicle logs when one of its handlers or services raised (see :mod:`.vehicle`).
+HANDLER_ERROR_MARK = "handler error:"
+
+
 @dataclass
 class Spawned:
-    """A simulator process started by :func:`spawn_simulator`."""
+    """A simulator process started by :func:`spawn_simulator`.
+
+    Its standard error goes to a file (``stderr_path``), never to a pipe nobody reads: a stream
+    of tracebacks would fill a pipe and block the simulator, which would look like a hang.
+    """
 
     process: subprocess.Popen
     port: int
     url: str
+    stderr_path: Path | None = None
+
+    def stderr_text(self) -> str:
+        """What the simulator wrote to standard error so far ("" when it went to the terminal)."""
+        if self.stderr_path is None or not self.stderr_path.exists():
+            return ""
+        return self.stderr_path.read_text(encoding="utf-8", errors="replace")
+
+    def handler_errors(self) -> int:
+        """How many times a handler or a service raised in the simulator (each is logged)."""
+        return self.stderr_text().count(HANDLER_ERROR_MARK)
+
+    def assert_clean(self) -> None:
+        """AssertionError, with its standard error, if the simulator logged a handler error or a traceback."""
+        text = self.stderr_text()
+        if HANDLER_ERROR_MARK in text or "Traceback" in text:
+            raise AssertionError(f"the simulator logged {text.count(HANDLER_ERROR_MARK)} handler error(s):\n"
+                                 f"{text[-4000:]}")
+
+    def discard_log(self) -> None:
+        """Remove the standard-error file (after :meth:`stop`)."""
+        if self.stderr_path is not None:
+            self.stderr_path.unlink(missing_ok=True)
 
     def stop(self, timeout_s: float = 5.0) -> int:
         """Ask it to stop (SIGTERM), wait, kill if needed; returns the exit status."""
@@ -77,9 +110,15 @@ def spawn_simulator(extra_args: Iterable[str] = (), port: int | None = None,
         extra_args += ["--state", "none"]
     args = [sys.executable, "-m", "sitl", "--out", f"udp:127.0.0.1:{port}", "--speedup", speedup, *extra_args]
     out = subprocess.PIPE if capture else (subprocess.DEVNULL if quiet else None)
-    proc = subprocess.Popen(args, stdout=out, stderr=subprocess.PIPE if quiet else None,
-                            text=capture or None)
-    return Spawned(proc, port, f"udpin:127.0.0.1:{port}")
+    err_path = None
+    if quiet:
+        fd, name = tempfile.mkstemp(prefix="sitl-", suffix=".stderr")
+        err_path = Path(name)
+        with os.fdopen(fd, "wb") as err:
+            proc = subprocess.Popen(args, stdout=out, stderr=err, text=capture or None)
+    else:
+        proc = subprocess.Popen(args, stdout=out, stderr=None, text=capture or None)
+    return Spawned(proc, port, f"udpin:127.0.0.1:{port}", err_path)
 
 
 def add_link_arguments(ap: argparse.ArgumentParser, default_speedup: str = "max") -> None:
@@ -112,6 +151,7 @@ def vehicle_session(connect: str | None, spawn_args: Iterable[str] = (), speedup
             client.close()
         if spawned is not None:
             spawned.stop()
+            spawned.discard_log()
 
 
 class VehicleClient:

@@ -174,7 +174,7 @@ class MavlinkVehicle:
             except Exception:  # noqa: BLE001 - one bad packet must not stop the vehicle
                 # A handler bug, not the peer's fault: log it loudly, answer nothing.
                 self.handler_errors += 1
-                log.exception("handler %s failed on %s", getattr(handler, "__qualname__", handler), mtype)
+                log.exception("handler error: %s failed on %s", getattr(handler, "__qualname__", handler), mtype)
                 continue
             if self._persist is not None:
                 self._persist()
@@ -207,7 +207,7 @@ class MavlinkVehicle:
                 outs = svc.tick(ctx)
             except Exception:  # noqa: BLE001 - a bug in one service must not silence the others
                 self.handler_errors += 1
-                log.exception("%s.tick failed", type(svc).__name__)
+                log.exception("handler error: %s.tick failed", type(svc).__name__)
                 continue
             if outs:
                 self._send(outs, None, ctx)

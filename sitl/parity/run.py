@@ -28,13 +28,16 @@ def run(binary: Path, copter_parm: Path | None, speedup: float = 10.0,
         say: Callable[[str], None] = lambda _s: None) -> ParityRun:
     """Start each vehicle in turn, converse, stop it; then compare."""
     observations: dict[str, Observations] = {}
+    handler_errors: int | None = None
     for name, start in (("reference", lambda: start_reference(binary, copter_parm, speedup)),
                         ("ours", lambda: start_ours(speedup))):
         v = start()
         try:
             observations[name] = converse(v, say)
         finally:
-            v.stop()
+            errors = v.stop()
+            if name == "ours":
+                handler_errors = errors
     ours, ref = observations["ours"], observations["reference"]
     # A parameter's default is the firmware's own, not copter.parm's (which sim_vehicle.py loads, so
     # the conversation runs with it): read once more from an ArduCopter started with no defaults file.
@@ -56,6 +59,7 @@ def run(binary: Path, copter_parm: Path | None, speedup: float = 10.0,
     av = ref.get("identity", {}).get("AUTOPILOT_VERSION.flight_sw_version", "?")
     meta = {"reference": f"ArduCopter {av} SITL ({binary.name}, --model quad, copter.parm)",
             "ours": "sitl --scenario ground (vehicle 'default')", "speedup": speedup,
+            "handler_errors": handler_errors,
             "params": {"ours": ours.get("params_meta", {}).get("count"),
                        "reference": ref.get("params_meta", {}).get("count"), "matched": matched}}
     return ParityRun(ours, ref, findings, meta)

@@ -11,6 +11,7 @@ QGroundControl's identity), the vehicle's name, and a way to stop it.
 
 from __future__ import annotations
 
+import logging
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -22,6 +23,8 @@ from sitl.mavlink.client import Spawned, VehicleClient, free_udp_port, spawn_sim
 GCS_SYSID, GCS_COMPID = 255, 190
 REFERENCE, OURS = "ArduCopter", "ours"
 
+log = logging.getLogger(__name__)
+
 
 @dataclass
 class ParityVehicle:
@@ -30,14 +33,16 @@ class ParityVehicle:
     name: str
     client: VehicleClient
     speedup: float
-    _stop: Callable[[], object]
+    #: stops the process; returns how many handler errors it logged (None: not ours to count)
+    _stop: Callable[[], int | None]
     console: Callable[[], str]
     #: the vehicle's process still runs
     alive: Callable[[], bool] = lambda: True
 
-    def stop(self) -> None:
+    def stop(self) -> int | None:
+        """Stop it; the handler errors our simulator logged (None for ArduCopter)."""
         self.client.close()
-        self._stop()
+        return self._stop()
 
 
 def start_reference(binary: Path, copter_parm: Path | None, speedup: float = 10.0,
@@ -54,7 +59,10 @@ def start_reference(binary: Path, copter_parm: Path | None, speedup: float = 10.
         tail = fw.console_tail()
         fw.stop()
         raise RuntimeError(f"ArduCopter sent no heartbeat:\n{tail}") from None
-    return ParityVehicle(REFERENCE, client, speedup, fw.stop, fw.console_tail, fw.running)
+    def stop() -> None:
+        fw.stop()
+
+    return ParityVehicle(REFERENCE, client, speedup, stop, fw.console_tail, fw.running)
 
 
 def start_ours(speedup: float = 10.0, extra_args: tuple[str, ...] = ()) -> ParityVehicle:
@@ -66,5 +74,14 @@ def start_ours(speedup: float = 10.0, extra_args: tuple[str, ...] = ()) -> Parit
     except Exception:
         sp.stop()
         raise
-    return ParityVehicle(OURS, client, speedup, lambda: sp.stop(), lambda: "",
+
+    def stop() -> int:
+        sp.stop()
+        errors = sp.handler_errors()  # every probe, bad ones too, must be answered without one
+        if errors:
+            log.warning("sitl logged %d handler error(s):\n%s", errors, sp.stderr_text()[-4000:])
+        sp.discard_log()
+        return errors
+
+    return ParityVehicle(OURS, client, speedup, stop, lambda: sp.stderr_text()[-4000:],
                          lambda: sp.process.poll() is None)

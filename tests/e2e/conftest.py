@@ -24,8 +24,7 @@ def simulator():
         try:
             client.wait_heartbeat(timeout_s=20.0)
         except Exception:
-            err = sp.process.stderr.read().decode() if sp.process.poll() is not None else ""
-            raise AssertionError(f"simulator did not come up: {err}")
+            raise AssertionError(f"simulator did not come up: {sp.stderr_text()[-4000:]}")
         client.spawned = sp
         return client
 
@@ -33,3 +32,7 @@ def simulator():
     for sp, client in started:
         client.close()
         sp.stop()
+    # Every vehicle a test ran answered every packet without a handler raising (and without a traceback).
+    for sp, _ in started:
+        sp.assert_clean()
+        sp.discard_log()

@@ -57,6 +57,8 @@ def test_tlog_records_both_directions_and_parses_back(tmp_path):
     finally:
         c.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
     from pymavlink import mavutil
     log = mavutil.mavlink_connection(str(tlog))
     counts: dict[str, int] = {}

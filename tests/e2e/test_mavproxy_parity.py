@@ -34,6 +34,8 @@ def flying():
     obs.close()
     mp.close()
     sp.stop()
+    sp.assert_clean()
+    sp.discard_log()
 
 
 def _latest(obs: VehicleClient, mtype: str):
@@ -119,3 +121,5 @@ def test_param_ftp_and_ftp_list():
     finally:
         mp.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()

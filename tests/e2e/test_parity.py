@@ -30,6 +30,7 @@ def test_every_difference_from_arducopter_is_explained(tmp_path):
     assert any(k.startswith("flying GUIDED at 20 m: ") for k in keys)
     assert not any("never" in str(f.ours) + str(f.reference) for f in result.findings if f.category == "commands")
     # ArduCopter's parameter count, and ours matched by name, type and default.
+    assert result.meta["handler_errors"] == 0  # every probe, the bad ones too, answered without a handler raising
     assert result.meta["params"]["reference"] > 1000 and result.meta["params"]["matched"] >= 120
     unexplained = [f"{f.category}: {f.key}: {f.how or (f.ours, f.reference)}" for f in result.unexplained]
     assert not unexplained, f"differences from ArduCopter not in sitl/parity/kept.py (report {md}):\n" + \

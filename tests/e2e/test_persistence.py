@@ -52,6 +52,8 @@ def test_an_echoed_param_set_and_an_acknowledged_upload_survive_kill_9(tmp_path)
     finally:
         c.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
 
     sp, c = _start(state, "--wipe")  # -w: back to the defaults
     try:
@@ -59,6 +61,8 @@ def test_an_echoed_param_set_and_an_acknowledged_upload_survive_kill_9(tmp_path)
     finally:
         c.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
 
 
 def test_a_corrupt_state_file_stops_the_start_and_is_left_alone(tmp_path):
@@ -88,5 +92,6 @@ def test_an_older_state_keeps_what_applies_and_says_what_it_dropped(tmp_path):
     finally:
         c.close()
         sp.process.wait(30)
-    err = sp.process.stderr.read()
+    err = sp.stderr_text()
+    sp.discard_log()
     assert "OLD_PARAM (no such parameter now)" in err and "ANGLE_MAX" in err

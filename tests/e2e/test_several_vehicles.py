@@ -70,6 +70,8 @@ def test_three_vehicles_from_one_process_each_flown_and_launched_by_its_system_i
     finally:
         c.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
 
 
 def test_count_and_swarm_arguments_are_checked(tmp_path):

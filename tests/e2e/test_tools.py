@@ -96,6 +96,8 @@ def test_mavproxy_accepts_every_waypoints_file():
     finally:
         mp.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
 
 
 def test_log_telemetry_and_plot_flight(tmp_path):

@@ -91,7 +91,10 @@ class Target:
     def close(self) -> None:
         self.client.close()
         code = self.spawned.stop()
-        assert code == 0, f"the simulator exited with {code}"
+        assert code == 0, f"the simulator exited with {code}: {self.spawned.stderr_text()[-4000:]}"
+        # Nothing the hostile peers sent made a handler raise: each got the protocol's answer.
+        self.spawned.assert_clean()
+        self.spawned.discard_log()
 
 
 @pytest.fixture(scope="module")

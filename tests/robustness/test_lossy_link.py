@@ -109,6 +109,8 @@ def lossy():
     for proxy, sp, client in started:
         client.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
         proxy.close()
 
 

@@ -71,6 +71,8 @@ def test_signing_end_to_end():
     finally:
         trusted.close()
         sp.stop()
+        sp.assert_clean()
+        sp.discard_log()
     out = sp.process.stdout.read()
     signed_line = next(line for line in out.splitlines() if f"udp:127.0.0.1:{signed_port}:" in line)
     assert "rejected" in signed_line
