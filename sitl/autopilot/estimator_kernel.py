@@ -21,8 +21,9 @@ and it returns ``(14 new x, 3 corrected body rates, 3 acceleration NED)``.
 from __future__ import annotations
 
 import math
-import os
 from typing import Callable
+
+from sitl.core.engines import wants_compiled
 
 
 def predict(x, imu, k, dt):
@@ -86,7 +87,7 @@ py_predict = predict
 predict_fn: Callable = predict
 #: "c" when the compiled prediction runs, "python" otherwise.
 ENGINE = "python"
-if os.environ.get("SITL_ESTIMATOR", "") != "python":
+if wants_compiled("ESTIMATOR"):
     try:
         from sitl.autopilot._estimator import predict as predict_fn  # type: ignore[no-redef]  # noqa: F401 - the twin
         ENGINE = "c"

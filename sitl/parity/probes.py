@@ -215,16 +215,22 @@ def probe_streams(c: Conversation, obs: Observations, window_s: float = 5.0) -> 
     out["unasked.HEARTBEAT"] = round(sum(1 for m in msgs if m.get_type() == "HEARTBEAT") / span, 2)
     c.stop_streams()
     msgs, span = c.collect(2.0)
-    for k, hz in _rates(msgs, span).items():
+    still = _rates(msgs, span)  # what flows with every group off
+    for k, hz in still.items():
         out[f"after_all_off.{k}"] = hz
     mav = c.client.conn.mav
     every: set[str] = set()
     for group, gid in STREAM_GROUPS.items():
         mav.request_data_stream_send(c.sysid, 1, gid, 4, 1)
-        c.sim_wait(1.0)
+        c.sim_wait(0.5)
+        mav.request_data_stream_send(c.sysid, 1, gid, 4, 1)  # again: it is idempotent, and cheap insurance
+        c.sim_wait(0.5)
         msgs, span = c.collect(window_s)
         for k, hz in _rates(msgs, span).items():
-            if hz > 1.5:   # the 4 Hz group (ArduPilot's streams come at 2-4 Hz at a speed-up), not leftovers
+            # The 4 Hz group: ArduPilot's streams come at 2-4 Hz at a speed-up, and slower when the
+            # machine is busy (its low-priority EXTRA3 once fell to 1.4 Hz), so a message that does
+            # not flow with every group off counts from 0.5 Hz; one that does must beat 1.5 Hz.
+            if hz > 1.5 or (k not in still and hz >= 0.5):
                 out[f"group.{group}.{k}"] = True
                 every.add(k)
         mav.request_data_stream_send(c.sysid, 1, gid, 0, 0)

@@ -31,7 +31,8 @@ rigid body's alone.
 from __future__ import annotations
 
 import math
-import os
+
+from sitl.core.engines import wants_compiled
 
 N_CONSTANTS = 44
 N_EXTERNAL = 9
@@ -204,7 +205,7 @@ py_specific_force = specific_force
 
 #: Which engine runs :func:`rk4_step`: "c" or "python".
 ENGINE = "python"
-if os.environ.get("SITL_KERNEL", "") != "python":
+if wants_compiled("KERNEL"):
     try:
         # The compiled twins replace the references of the same names (the no-redef is the point).
         from sitl.physics._kernel import rk4_step, rk4_steps, specific_force  # type: ignore[no-redef]  # noqa: F811

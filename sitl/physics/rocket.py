@@ -8,10 +8,10 @@ the impact point is interpolated inside the last step.
 from __future__ import annotations
 
 import math
-import os
 from dataclasses import dataclass
 from typing import Callable
 
+from sitl.core.engines import wants_compiled
 from sitl.core.frames import Vec3
 from sitl.physics.wind import profile_scale
 
@@ -104,7 +104,7 @@ def _c_coast(state: RocketState, dt_s: float, max_steps: int, mass_kg: float, dr
 
 
 coast: Callable[..., tuple[RocketState, int]] = py_coast
-if os.environ.get("SITL_KERNEL", "") != "python":
+if wants_compiled("KERNEL"):
     try:
         # the compiled twin
         from sitl.physics._kernel import rocket_coast as _rocket_coast

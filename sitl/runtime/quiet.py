@@ -16,7 +16,7 @@ on exactly where the C loop stopped.
 
 The Python path is the reference: the same floats, bit for bit
 (``tests/unit/test_quiet.py`` flies both), so this changes how fast, never what.
-``SITL_QUIET=off`` in the environment, or ``Simulation.batch_ticks = False``,
+``SITL_QUIET=python`` (or ``off``) in the environment, or ``Simulation.batch_ticks = False``,
 runs every tick in Python.
 
 A vehicle is quiet (:func:`why_not` is None) when it is armed and flying in
@@ -62,7 +62,6 @@ collective, desired attitude), the monitor's state, the battery now and as the l
 from __future__ import annotations
 
 import math
-import os
 from typing import Any
 
 from sitl.autopilot import estimator as estimator_mod
@@ -71,6 +70,7 @@ from sitl.autopilot.control.position import POS, NavTarget
 from sitl.autopilot.launch import LaunchPhase
 from sitl.autopilot.modes import ModeId
 from sitl.autopilot.nav import LEASH_M
+from sitl.core.engines import wants_compiled
 from sitl.physics import battery
 from sitl.physics.battery import BatteryState
 from sitl.physics.model import VehicleState
@@ -80,7 +80,7 @@ from sitl.runtime import launch_report
 quiet_ticks: Any = None
 #: "c" when quiet ticks run in C, "off" when every tick runs in Python.
 ENGINE = "off"
-if os.environ.get("SITL_QUIET", "") != "off":
+if wants_compiled("QUIET"):
     try:
         from sitl.runtime._quiet import quiet_ticks  # type: ignore[no-redef]  # noqa: F811 - the compiled loop
         ENGINE = "c"

@@ -88,7 +88,8 @@ def test_a_study_killed_mid_way_resumes_to_the_same_rows(tmp_path):
         assert pq.read_table(f).num_rows == 2
     resumed = _run(study, "--out", out, "--workers", 2, "--no-plots")
     assert resumed.returncode == 0, resumed.stderr
-    assert f"{2 * kept} kept from before" in resumed.stdout
+    # Exactly what was missing ran: the 20 runs (10 chunks of 2) less those kept.
+    assert f"{2 * kept} kept from before, {20 - 2 * kept} to run" in resumed.stdout, resumed.stdout
     assert _rows(out) == _rows(tmp_path / "full")
 
 

@@ -26,7 +26,7 @@ def flying():
     sp = spawn_simulator(["--scenario", "ground", "--out", f"udp:127.0.0.1:{watch}"], port=port, speedup="5")
     mp = MavProxy(port, extra=[f"--default-modules={MODULES}"])
     obs = VehicleClient(f"udpin:127.0.0.1:{watch}")
-    # The observer reads only when asked, after sleeps of up to 1.5 s (7.5 s simulated): give its
+    # The observer reads only when asked (MAVProxy's commands take wall time in between): give its
     # socket room for that much telemetry, or the kernel drops the newest datagrams and _latest()
     # reads an old altitude.
     obs.conn.port.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 * 1024 * 1024)
@@ -51,6 +51,29 @@ def _altitude(obs: VehicleClient) -> float:
     return _latest(obs, "GLOBAL_POSITION_INT").relative_alt / 1000.0
 
 
+def _positions_for(obs: VehicleClient, seconds: float):
+    """GLOBAL_POSITION_INT, in order, until ``seconds`` of the vehicle's time (its time_boot_ms) have
+    passed from the newest one now: waits on simulated time, never on the wall clock's."""
+    first = _latest(obs, "GLOBAL_POSITION_INT")
+    deadline = time.monotonic() + 60.0 + seconds  # bounds the wait; measures nothing
+    while True:
+        m = obs.recv("GLOBAL_POSITION_INT", 3.0)
+        assert m is not None, "no GLOBAL_POSITION_INT"
+        assert time.monotonic() < deadline, "the vehicle's clock stopped"
+        yield m
+        if m.time_boot_ms - first.time_boot_ms >= seconds * 1000.0:
+            return
+
+
+def _altitude_after(obs: VehicleClient, seconds: float) -> float:
+    """The altitude (m) ``seconds`` of simulated time from now."""
+    last = None
+    for last in _positions_for(obs, seconds):
+        pass
+    assert last is not None
+    return last.relative_alt / 1000.0
+
+
 def _take_off(mp: MavProxy, alt: int) -> None:
     mp.send("mode GUIDED")
     mp.expect("DO_SET_MODE: ACCEPTED")
@@ -65,9 +88,8 @@ def test_link_shows_no_loss_and_rc_override_climbs_in_alt_hold(flying):
     mp.expect("Detected vehicle 1:1")
     _take_off(mp, 15)
     obs.wait_heartbeat(10.0)
-    end = time.monotonic() + 20
-    while time.monotonic() < end and _altitude(obs) < 14.0:
-        pass
+    # The take-off reaches 14 m within 30 s of the vehicle's time (at 1 m/s or more), or the test fails.
+    assert any(m.relative_alt >= 14000 for m in _positions_for(obs, 30.0)), "the take-off did not reach 14 m"
     mp.send("link")
     line = mp.expect("% loss")
     got = re.search(r"\((\d+) packets.* (\d+) lost, ([\d.]+)% loss", line)
@@ -76,17 +98,14 @@ def test_link_shows_no_loss_and_rc_override_climbs_in_alt_hold(flying):
     mp.expect("DO_SET_MODE: ACCEPTED")
     before = _altitude(obs)
     mp.send("rc 3 1800")  # throttle stick up: climb
-    time.sleep(1.5)  # 7.5 s simulated
-    climbed = _altitude(obs) - before
+    climbed = _altitude_after(obs, 7.5) - before
     # Throttle 80 %: (0.8 - 0.55) / 0.45 of PILOT_SPEED_UP's 2.5 m/s, about 1.4 m/s.
     assert climbed > 5.0, climbed
     rc = _latest(obs, "RC_CHANNELS")
     assert rc.chan3_raw == 1800 and rc.chan1_raw == 1500
     mp.send("rc 3 0")  # released: back to neutral, the height holds
-    time.sleep(0.5)
-    held = _altitude(obs)
-    time.sleep(1.0)
-    assert abs(_altitude(obs) - held) < 0.5
+    held = _altitude_after(obs, 2.5)
+    assert abs(_altitude_after(obs, 5.0) - held) < 0.5
 
 
 def test_fence_enable_and_a_breach_triggers_rtl(flying):

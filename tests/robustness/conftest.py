@@ -66,17 +66,24 @@ class Target:
 
     def check_healthy(self, mission_changed: bool = False, params_changed: bool = False) -> None:
         c = self.client
-        # Drain what piled up, then listen for 2.5 s of heartbeats.
+        # Drain what piled up, then count the heartbeats (1 Hz of the vehicle's time) over 3 s of the
+        # vehicle's own clock, read from ATTITUDE's time_boot_ms: no wall-clock gap is asked for.
         c.recv("NO_SUCH_TYPE", 0.2)
-        beats = []
-        end = time.monotonic() + 2.5
-        while time.monotonic() < end:
-            m = c.recv("HEARTBEAT", end - time.monotonic())
-            if m is not None:
-                beats.append(time.monotonic())
-        assert len(beats) >= 2, "heartbeats stopped"
-        gaps = [b - a for a, b in zip(beats, beats[1:])]
-        assert all(0.5 < g < 1.6 for g in gaps), f"heartbeat gaps {gaps}"
+        start_ms = None
+        beats = 0
+        deadline = time.monotonic() + 30.0  # a bound on the wait, not a measurement
+        while True:
+            m = c.recv(["HEARTBEAT", "ATTITUDE"], 5.0)
+            assert m is not None, "the link went silent"
+            assert time.monotonic() < deadline, "the vehicle's clock stopped"
+            if m.get_type() == "ATTITUDE":
+                if start_ms is None:
+                    start_ms = m.time_boot_ms
+                elif m.time_boot_ms - start_ms >= 3000:
+                    break
+            elif start_ms is not None:
+                beats += 1
+        assert 2 <= beats <= 4, f"{beats} heartbeats in 3 s of the vehicle's time (1 Hz expected)"
         assert c.command(MAV.MAV_CMD_GET_MESSAGE_INTERVAL, MAV.MAVLINK_MSG_ID_ATTITUDE) == MAV.MAV_RESULT_ACCEPTED
         pos = c.recv("GLOBAL_POSITION_INT", 2.0)
         att = c.recv("ATTITUDE", 2.0)

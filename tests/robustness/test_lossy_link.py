@@ -11,6 +11,7 @@ import time
 import pytest
 
 from sitl.mavlink.client import (
+    ClientError,
     VehicleClient,
     free_udp_port,
     mission_item,
@@ -118,13 +119,20 @@ def test_mission_upload_and_download_complete_by_retries(lossy):
     proxy, c = lossy()
     items = [mission_item(0, 0, 16, lat_deg=54.648056, lon_deg=24.061944, alt_m=46.0, current=1)]
     items += [mission_item(i, 3, 16, lat_deg=54.6481 + i * 1e-5, lon_deg=24.062, alt_m=50.0) for i in range(1, 12)]
-    for attempt in range(3):  # the client's own retries cover the losses; three tries is plenty
+    # Each item is asked for up to 8 times by the vehicle (at 20 % loss each way a round trip fails
+    # 36 % of the time: an upload of 12 items runs out about once in 300), so a ground station starts
+    # the upload again when the vehicle gives up, as QGroundControl does.  Only that protocol failure
+    # (the vehicle's error ack, or no answer: ClientError) is retried; anything else fails the test.
+    results: list = []
+    for _ in range(3):
         try:
-            assert c.upload_mission(items, timeout_s=30.0) == MAV.MAV_MISSION_ACCEPTED
+            results.append(c.upload_mission(items, timeout_s=30.0))
+        except ClientError as exc:
+            results.append(f"no answer: {exc}")
+            continue
+        if results[-1] == MAV.MAV_MISSION_ACCEPTED:
             break
-        except Exception:
-            if attempt == 2:
-                raise
+    assert results[-1] == MAV.MAV_MISSION_ACCEPTED, results
     # A round trip fails 36 % of the time at 20 % loss each way: 12 requests an item leave it a
     # 5e-6 chance of never arriving (the client's default 8 left 3e-4 an item, which a CI run met).
     got = c.download_mission(timeout_s=30.0, retries=12)

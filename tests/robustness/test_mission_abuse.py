@@ -102,6 +102,21 @@ def test_client_vanishes_mid_download(target):
     c.conn.mav.mission_request_list_send(1, 1, 0)
     assert c.recv("MISSION_COUNT", 2.0).count == 3
     c.conn.mav.mission_request_int_send(1, 1, 0, 0)
-    c.recv("MISSION_ITEM_INT", 2.0)
-    time.sleep(3.5)  # gone: the download times out quietly
+    assert c.recv("MISSION_ITEM_INT", 2.0).seq == 0
+    # Gone for 4 s of the vehicle's time (past its 3 s idle limit): the download is dropped quietly,
+    # nothing about it is sent unasked (a download is driven by its client, as ArduPilot's is).
+    unasked = []
+    start_ms = now_ms = None
+    deadline = time.monotonic() + 30.0  # bounds the wait; measures nothing
+    while start_ms is None or now_ms - start_ms < 4000:
+        m = c.recv(["ATTITUDE", "MISSION_ITEM_INT", "MISSION_ITEM", "MISSION_ACK", "MISSION_COUNT"], 5.0)
+        assert m is not None and time.monotonic() < deadline, "the link went silent"
+        if m.get_type() == "ATTITUDE":
+            now_ms = m.time_boot_ms
+            start_ms = now_ms if start_ms is None else start_ms
+        else:
+            unasked.append(m.get_type())
+    assert unasked == []
+    # The same client starts again and gets the whole mission.
+    assert [i.seq for i in c.download_mission()] == [0, 1, 2]
     target.check_healthy()

@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import math
-import os
 import shutil
 import sysconfig
 
 import pytest
 
+from sitl.core.engines import wants_compiled
 from sitl.autopilot.autopilot import ALL_PARAMS
 from sitl.autopilot.control import engine
 from sitl.autopilot.control.cascade import ControlCascade
@@ -44,9 +44,10 @@ def test_both_engines_give_the_same_throttles_over_a_long_run(default_vehicle):
             args = ((5 * math.sin(a), 3 * math.cos(a), -50 + math.sin(2 * a)), (2 * math.cos(a), -math.sin(a), 0.5),
                     q, (2 * math.sin(3 * a), -1.5 * math.cos(2 * a), 0.8 * math.sin(a)), model, 0.0025)
             out_py, out_c = py.update(t, *args), c.update(t, *args)
-            assert out_c == pytest.approx(out_py, rel=1e-9, abs=1e-12), (k, i)
-            assert c.saturated == py.saturated and c.last_collective_n == pytest.approx(py.last_collective_n)
-            assert c.desired_q_wxyz == pytest.approx(py.desired_q_wxyz, abs=1e-12)
+            # Float for float: no fused multiply-adds in the build, no hypot on either side.
+            assert out_c == out_py, (k, i)
+            assert c.saturated == py.saturated and c.last_collective_n == py.last_collective_n
+            assert c.desired_q_wxyz == py.desired_q_wxyz
             saturated_seen |= py.saturated
     assert saturated_seen
 
@@ -67,7 +68,7 @@ def test_both_engines_fly_the_same_launch(default_vehicle, monkeypatch):
 
 def test_the_compiled_cascade_is_in_use_where_it_can_be_built():
     cc = (sysconfig.get_config_var("CC") or "cc").split()[0]
-    if os.environ.get("SITL_CONTROL") == "python":
+    if not wants_compiled("CONTROL"):
         assert engine.ENGINE == "python"
     elif shutil.which(cc) is None:
         pytest.skip(f"no C compiler ({cc}) here")
@@ -80,7 +81,7 @@ def test_the_compiled_quiet_loop_is_in_use_where_it_can_be_built():
     that a stale or missing build fails here instead of leaving the suite green."""
     from sitl.runtime import quiet
     cc = (sysconfig.get_config_var("CC") or "cc").split()[0]
-    if os.environ.get("SITL_QUIET") == "off":
+    if not wants_compiled("QUIET"):
         assert quiet.ENGINE != "c"
     elif shutil.which(cc) is None:
         pytest.skip(f"no C compiler ({cc}) here")

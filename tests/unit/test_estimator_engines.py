@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import math
-import os
 import shutil
 import sysconfig
 
 import pytest
 
+from sitl.core.engines import wants_compiled
 from sitl.autopilot import estimator_kernel
 from sitl.core.frames import body_to_ned, quat_from_euler
 
@@ -71,7 +71,7 @@ def test_a_constant_rate_and_acceleration_are_integrated_exactly():
 def test_the_compiled_prediction_is_in_use_where_it_can_be_built():
     """Where a compiler exists at install time the extension must be built (a silent fallback would
     cost the loop its speed)."""
-    if os.environ.get("SITL_ESTIMATOR") == "python":
+    if not wants_compiled("ESTIMATOR"):
         pytest.skip("SITL_ESTIMATOR=python forces the interpreted prediction")
     if shutil.which(sysconfig.get_config_var("CC").split()[0] if sysconfig.get_config_var("CC") else "cc") is None:
         pytest.skip("no C compiler here")

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import math
-import os
 import shutil
 import sysconfig
 from dataclasses import replace
 
 import pytest
 
+from sitl.core.engines import wants_compiled
 from sitl.core.frames import quat_from_euler
 from sitl.physics import kernel
 from sitl.physics.integrators import renormalize_quaternion
@@ -95,7 +95,7 @@ def test_engines_agree_over_three_seconds_of_tumbling_flight(default_vehicle, dr
 def test_the_compiled_kernel_is_in_use_where_it_can_be_built():
     """With a C compiler at install time the extension is built, and it is the engine that runs."""
     cc = (sysconfig.get_config_var("CC") or "cc").split()[0]
-    if os.environ.get("SITL_KERNEL") == "python":
+    if not wants_compiled("KERNEL"):
         assert kernel.ENGINE == "python"
     elif shutil.which(cc) is None:
         pytest.skip(f"no C compiler ({cc}) here: the interpreted kernel is expected")

@@ -119,11 +119,16 @@ def test_a_guided_line_and_a_landing_are_the_same_floats():
 
 def test_why_not_names_what_keeps_a_tick_in_python():
     sim = _pair()[1]
-    sim.run_for(0.3)
-    sim.step(1)
-    while sim.t_us < sim._next_control_us:
-        sim.step(1)
-    assert quiet.why_not(sim) in (None, "a GPS solution or a 10 Hz check is due")
+
+    def to_tick(t_us: int) -> None:
+        """Step to the first control tick at or after ``t_us`` (the run is seeded: the same ticks each time)."""
+        while sim.t_us < t_us or sim.t_us < sim._next_control_us:
+            sim.step(1)
+
+    to_tick(303_000)
+    assert sim.t_us == 303_000 and quiet.why_not(sim) is None  # between the 5 Hz GPS and the 10 Hz checks
+    to_tick(400_000)
+    assert sim.t_us == 400_000 and quiet.why_not(sim) == "a GPS solution or a 10 Hz check is due"
     assert sim.autopilot.set_mode(ModeId.LOITER).ok
     assert quiet.why_not(sim) == "mode LOITER"
     sim.batch_ticks = False

@@ -65,7 +65,7 @@ static void position_update(const double *t, const double *x, const double *g, d
     double vn, ve;
     if (h == H_POS) {
         double en = t[2] - x[0], ee = t[3] - x[1];
-        double dist = hypot(en, ee);
+        double dist = sqrt(en * en + ee * ee);  /* not hypot: libm's and Python's differ in the last bit */
         double s = sqrt_controller(dist, pos_xy_p, accel_xy);
         vn = t[5] + (dist > 1e-9 ? s * en / dist : 0.0);
         ve = t[6] + (dist > 1e-9 ? s * ee / dist : 0.0);
@@ -73,7 +73,7 @@ static void position_update(const double *t, const double *x, const double *g, d
         vn = t[5];
         ve = t[6];
     }
-    double sp = hypot(vn, ve);
+    double sp = sqrt(vn * vn + ve * ve);
     if (sp > vh && vh > 0.0) {
         vn = vn * vh / sp;
         ve = ve * vh / sp;
@@ -118,7 +118,7 @@ static void attitude_from_accel(const double *a, double yaw, double g, double an
 {
     double fx = a[0], fy = a[1], fz = a[2] - g;
     fz = dmin(fz, -0.1 * g);
-    double h = hypot(fx, fy);
+    double h = sqrt(fx * fx + fy * fy);
     double h_max = -fz * tan(angle_max);
     if (h > h_max) {
         fx = fx * h_max / h;

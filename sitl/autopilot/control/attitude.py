@@ -80,7 +80,7 @@ def attitude_from_accel(accel_ned: Vec3, yaw_rad: float, g: float, angle_max_rad
     """
     fx, fy, fz = accel_ned[0], accel_ned[1], accel_ned[2] - g
     fz = min(fz, -0.1 * g)  # never ask for thrust pointing down
-    h = math.hypot(fx, fy)
+    h = math.sqrt(fx * fx + fy * fy)  # as _cascade_core.h: math.hypot and libm's hypot differ in the last bit
     h_max = -fz * math.tan(angle_max_rad)
     if h > h_max:
         fx, fy = fx * h_max / h, fy * h_max / h

@@ -27,10 +27,10 @@ It returns ``(4 throttles, saturated, collective N, 4 desired quaternion, 24 pid
 
 from __future__ import annotations
 
-import os
 from typing import Callable
 
 from sitl.autopilot.control.position import ANGLE, POS, THRUST
+from sitl.core.engines import wants_compiled
 
 HORIZONTAL = {POS: 0.0, "vel": 1.0, ANGLE: 2.0}
 N_GAINS = 42
@@ -39,7 +39,7 @@ NAN = float("nan")
 step: Callable | None = None
 #: "c" when the compiled cascade runs the tick, "python" otherwise.
 ENGINE = "python"
-if os.environ.get("SITL_CONTROL", "") != "python":
+if wants_compiled("CONTROL"):
     try:
         from sitl.autopilot.control._cascade import step  # type: ignore[no-redef]  # noqa: F401 - the twin
         ENGINE = "c"

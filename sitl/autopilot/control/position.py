@@ -116,13 +116,13 @@ class PositionController:
         vh = t.speed_h_mps if t.speed_h_mps is not None else self.speed_h_mps
         if t.horizontal == POS:
             en, ee = t.pos_ned_m[0] - pos[0], t.pos_ned_m[1] - pos[1]
-            dist = math.hypot(en, ee)
+            dist = math.sqrt(en * en + ee * ee)  # written out, as the C twin (not hypot: see attitude.py)
             s = sqrt_controller(dist, self.pos_xy_p, self.accel_xy_mps2)
             vn = t.vel_ned_mps[0] + (s * en / dist if dist > 1e-9 else 0.0)
             ve = t.vel_ned_mps[1] + (s * ee / dist if dist > 1e-9 else 0.0)
         else:
             vn, ve = t.vel_ned_mps[0], t.vel_ned_mps[1]
-        sp = math.hypot(vn, ve)
+        sp = math.sqrt(vn * vn + ve * ve)
         if sp > vh > 0.0:
             vn, ve = vn * vh / sp, ve * vh / sp
         up = t.speed_up_mps if t.speed_up_mps is not None else self.speed_up_mps
