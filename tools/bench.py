@@ -276,7 +276,7 @@ def bench_dispersion(runs_per_point: int = 100, repeats: int = 2) -> dict[str, f
         with tempfile.TemporaryDirectory() as tmp:
             store = ResultStore(Path(tmp) / "out", study)
             store.open()
-            _, done, wall_s = run_study(study, cfg, store, workers)
+            _, done, wall_s, _ = run_study(study, cfg, store, workers)
             rate[workers] = max(rate[workers], done / wall_s)
     return {"launches_per_s": round(rate[1], 2), "launches_per_s_2_workers": round(rate[2], 2),
             "dispersion_scaling": round(rate[2] / rate[1], 3)}

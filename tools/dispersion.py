@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     from sitl.config import load_vehicle
     from sitl.config.loader import resolve_vehicle_path
     from sitl.errors import ConfigError
-    from sitl.study.engine import run_study, summarize
+    from sitl.study.engine import MixedEngines, run_study, summarize
     from sitl.study.spec import StudyError, load_study
     from sitl.study.store import ResultStore, StoreError
 
@@ -76,18 +76,22 @@ def main(argv: list[str] | None = None) -> int:
                     disable=not sys.stderr.isatty() and runs_todo == 0, dynamic_ncols=True)
     status = 0
     workers, done, wall_s = 0, 0, 0.0
+    engines = None
     try:
-        workers, done, wall_s = run_study(study, cfg, store, args.workers, args.scheduler,
-                                          progress=lambda _done, n: bar.update(n))
+        workers, done, wall_s, engines = run_study(study, cfg, store, args.workers, args.scheduler,
+                                                   progress=lambda _done, n: bar.update(n))
     except KeyboardInterrupt:
         status = 130
     except (OSError, TimeoutError) as exc:  # the scheduler cannot be reached, or has no workers
         print(f"\ndispersion: the cluster failed: {exc}", file=sys.stderr)
         status = 1
+    except MixedEngines as exc:
+        print(f"\ndispersion: {exc}", file=sys.stderr)
+        status = 1
     finally:
         bar.close()
     table = store.assemble()
-    summary = summarize(study, table, workers, wall_s, done)
+    summary = summarize(study, table, workers, wall_s, done, engines)
     store.write_summary(summary)
     kept = summary["completed"]
     if status == 130:

@@ -16,9 +16,10 @@ from __future__ import annotations
 import logging
 import os
 import time
-from typing import Any, Callable
+from typing import Any, Callable, NamedTuple
 
 from sitl.config.loader import VehicleConfig
+from sitl.runtime.engines import engine_report
 from sitl.study.runs import run_batch
 from sitl.study.spec import Study
 from sitl.study.store import ResultStore
@@ -28,6 +29,29 @@ log = logging.getLogger(__name__)
 
 #: How long a study waits for a remote cluster's first worker (s).
 WORKER_WAIT_S = 60.0
+
+
+class MixedEngines(RuntimeError):
+    """The cluster's workers run different engines or builds: their runs would not be comparable."""
+
+
+class StudyRun(NamedTuple):
+    """What :func:`run_study` did: workers, runs done now, wall seconds, the engines that ran them."""
+
+    workers: int
+    runs_done: int
+    wall_s: float
+    engines: dict[str, str] | None
+
+
+def check_engines(reports: dict[str, dict[str, str]]) -> dict[str, str]:
+    """The one engine report every worker gave (MixedEngines naming the difference otherwise)."""
+    distinct = {tuple(sorted(r.items())) for r in reports.values()}
+    if len(distinct) > 1:
+        lines = [f"  {w}: " + ", ".join(f"{k}={v}" for k, v in sorted(r.items())) for w, r in sorted(reports.items())]
+        raise MixedEngines("the workers run different engines or builds (install the same build everywhere, "
+                           "or force one with SITL_ENGINES=python):\n" + "\n".join(lines))
+    return next(iter(reports.values())) if reports else {}
 
 
 def local_workers() -> int:
@@ -46,8 +70,9 @@ def warm_up() -> None:
     Simulation(load_vehicle("default").vehicle, scenario="hover50").run_for(0.05)
 
 
-def summarize(study: Study, table: Any, workers: int, wall_s: float, runs_done_now: int) -> dict[str, Any]:
-    """``summary.json``: the study's figures and each point's statistics."""
+def summarize(study: Study, table: Any, workers: int, wall_s: float, runs_done_now: int,
+              engines: dict[str, str] | None = None) -> dict[str, Any]:
+    """``summary.json``: the study's figures, the engines that ran it, and each point's statistics."""
     rows = table.to_pylist() if table is not None else []
     by_point: dict[int, list[dict[str, Any]]] = {}
     for r in rows:
@@ -55,25 +80,26 @@ def summarize(study: Study, table: Any, workers: int, wall_s: float, runs_done_n
     return {
         "name": study.name, "seed": study.seed, "fingerprint": study.fingerprint(), "workers": workers,
         "wall_s": wall_s, "runs_per_s": runs_done_now / wall_s if wall_s > 0 else None,
-        "runs": study.runs, "completed": len(rows),
+        "runs": study.runs, "completed": len(rows), "engines": engines,
         "points": [point_summary(p, fixed, study.runs, by_point.get(p, [])) for p, fixed in enumerate(study.points())],
     }
 
 
 def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int | None = None,
               scheduler: str | None = None,
-              progress: Callable[[int, int], None] | None = None) -> tuple[int, int, float]:
-    """Run the missing batches; returns (workers, runs done now, wall seconds).
+              progress: Callable[[int, int], None] | None = None) -> StudyRun:
+    """Run the missing batches (see :class:`StudyRun`).
 
     ``progress(done_now, count)`` is called as each batch is kept.  A
-    KeyboardInterrupt cancels the rest (what finished is kept) and propagates.
+    KeyboardInterrupt cancels the rest (what finished is kept) and propagates.  Workers that run
+    different engines or builds are refused (:class:`MixedEngines`) before any run.
     """
     import dask
     from dask.distributed import Client, LocalCluster, as_completed
 
     missing = store.missing()
     if not missing:
-        return 0, 0, 0.0
+        return StudyRun(0, 0, 0.0, None)
     cluster = None
     if scheduler is None:
         n = workers or local_workers()
@@ -91,6 +117,7 @@ def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int
     try:
         client.wait_for_workers(1, timeout=WORKER_WAIT_S)  # a cluster whose workers are still joining
         client.run(warm_up)  # the workers' imports are their start-up, not the study's time
+        engines = check_engines(client.run(engine_report))
         n_workers = len(client.scheduler_info()["workers"])
         t0 = time.monotonic()  # from here: the study's own time, not the cluster's start-up
         study_f, cfg_f = client.scatter(study, broadcast=True), client.scatter(cfg, broadcast=True)
@@ -112,4 +139,4 @@ def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int
         client.close()
         if cluster is not None:
             cluster.close()
-    return n_workers, done, time.monotonic() - t0
+    return StudyRun(n_workers, done, time.monotonic() - t0, engines)

@@ -32,3 +32,16 @@ def test_one_path_or_all_forced_to_python(clean_env, value):
 def test_an_unknown_path_is_an_error():
     with pytest.raises(ValueError, match="KERNAL"):
         wants_compiled("KERNAL")
+
+
+def test_a_study_records_its_engines_and_refuses_mixed_workers():
+    from sitl.runtime.engines import engine_report
+    from sitl.study.engine import MixedEngines, check_engines
+
+    here = engine_report()
+    assert set(here) == {"kernel", "control", "estimator", "quiet", "build", "python", "machine"}
+    assert here["build"] == "none" or len(here["build"]) == 16
+    assert check_engines({"tcp://a": here, "tcp://b": dict(here)}) == here
+    other = dict(here, kernel="python" if here["kernel"] == "c" else "c")
+    with pytest.raises(MixedEngines, match="tcp://b: .*kernel="):
+        check_engines({"tcp://a": here, "tcp://b": other})
