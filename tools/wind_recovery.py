@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Launch recovery in wind and turbulence: a table over seeds, and the README's figure.
+"""Launch recovery in wind and turbulence: a table over seeds, and the figure in docs/world.md.
 
 Socket-free, through the Simulation API on the simulator's own clock (the same
 physics, autopilot and estimator as ``sitl``): hover at 50 m in GUIDED, wind set

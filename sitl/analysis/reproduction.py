@@ -17,7 +17,7 @@ from typing import Any, Callable
 from sitl import thesis
 from sitl.analysis.bisection import BisectionResult, bisect
 
-#: Tolerances the reproduction is held to (the tables' rounding; the README's "reproduced" column).
+#: Tolerances the reproduction is held to (the tables' rounding; the "reproduced" column of docs/thesis.md).
 TIME_TABLE_TOLERANCE = {"table5": 0.08, "table6": 0.08, "table7": 0.6, "table9": 0.08}
 #: Table 7's row that does not follow from its neighbours (an erratum of the study).
 TABLE7_ERRATUM_T_S = 7.0

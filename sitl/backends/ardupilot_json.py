@@ -3,7 +3,7 @@
 ArduPilot (``sim_vehicle.py -v ArduCopter -f JSON:127.0.0.1``, or ``arducopter --model
 JSON:127.0.0.1``) sends its servo outputs over UDP to port 9002 + 10·N and waits for the
 vehicle's state as JSON, in lockstep (``libraries/SITL/SIM_JSON.cpp``; the digest in the
-README's "Flying ArduPilot on this physics"):
+docs/ardupilot.md):
 
 * a servo packet is ``<HHI16H`` (magic 18458) or ``<HHI32H`` (magic 29569): magic, frame
   rate (Hz), frame count, PWM (µs) per channel; anything else is dropped and counted;

@@ -2,7 +2,7 @@
 
 A rule names a category, a key pattern (:func:`fnmatch.fnmatchcase`), the verdicts it
 covers and why.  Anything the parity run finds that no rule explains is *unexplained*: CI
-fails on it, and it is either fixed or added here with its reason (the README shows this
+fails on it, and it is either fixed or added here with its reason (docs/parity.md shows this
 list).  ArduCopter parameters that a ground station or a client library reads
 (:data:`CLIENT_READS`) are never covered by the blanket rule for features we do not model:
 each needs a rule of its own.

@@ -2,7 +2,7 @@
 
 Potential energy is measured from home (``down = 0``), as the study does with
 its launch altitude h0: E_p = m g h.  The specific total (J/kg) is what the
-study's Table 7 prints as "joules" (it is in J/kg; see the README).
+study's Table 7 prints as "joules" (it is in J/kg; see docs/thesis.md).
 """
 
 from __future__ import annotations

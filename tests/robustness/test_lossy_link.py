@@ -138,7 +138,7 @@ def test_mission_upload_and_download_complete_by_retries(lossy):
     got = c.download_mission(timeout_s=30.0, retries=12)
     assert [(m.seq, m.x, m.y) for m in got] == [(i.seq, i.x, i.y) for i in items]
     assert proxy.stats["dropped"] > 5 and proxy.stats["duplicated"] > 0 and proxy.stats["reordered"] > 0
-    print(f"lossy link: {proxy.stats}")  # the README's Reliability figures (pytest -s)
+    print(f"lossy link: {proxy.stats}")  # docs/reliability.md's figures (pytest -s)
 
 
 def test_duplicated_command_executes_once(lossy):

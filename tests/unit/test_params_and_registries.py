@@ -14,7 +14,7 @@ from sitl.errors import ParamError
 from sitl.physics import recoil
 from sitl.runtime.simulation import Simulation
 
-README = Path(__file__).resolve().parents[2] / "README.md"
+MANUAL = Path(__file__).resolve().parents[2] / "docs" / "architecture.md"
 
 
 def _registry():
@@ -91,7 +91,7 @@ def test_an_unknown_code_is_refused_with_a_reason(default_vehicle):
     assert not out.accepted and "unknown recoil model 'code 99'" in out.refusal.reason
 
 
-def test_the_readme_lists_every_recoil_model_with_its_code():
-    text = README.read_text(encoding="utf-8")
+def test_the_manual_lists_every_recoil_model_with_its_code():
+    text = MANUAL.read_text(encoding="utf-8")
     for m in recoil.MODELS:
-        assert re.search(rf"\|\s*`{m.name}`\s*\|\s*{m.code}\s*\|", text), f"README has no row for {m.name}"
+        assert re.search(rf"\|\s*`{m.name}`\s*\|\s*{m.code}\s*\|", text), f"{MANUAL.name} has no row for {m.name}"

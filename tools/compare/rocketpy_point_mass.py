@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The same rocket in RocketPy (its 3-DOF point-mass model), for the README's comparison table.
+"""The same rocket in RocketPy (its 3-DOF point-mass model), for the comparison table of docs/motor.md.
 
 Run it in an environment with RocketPy installed (it is not a dependency of this project):
 

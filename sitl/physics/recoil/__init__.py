@@ -1,7 +1,7 @@
 """The recoil models, one module each, and the one table that names them.
 
 Every place that needs the list of models (the vehicle file's schema, the
-launch command's param2 decoding, the tools' ``--model`` choices, the README's
+launch command's param2 decoding, the tools' ``--model`` choices, the manual's
 table) reads :data:`MODELS`.  Adding a model is one new module with ``NAME``,
 ``SUMMARY``, ``check`` and ``separate`` (see :mod:`sitl.physics.recoil.base`)
 and one row here.
@@ -32,7 +32,7 @@ class RecoilModel:
 
     @property
     def summary(self) -> str:
-        """One line describing the model (README, ``--help``)."""
+        """One line describing the model (the manual, ``--help``)."""
         return self.module.SUMMARY
 
     def check(self, *args, **kwargs) -> Refusal | None:
