@@ -387,6 +387,26 @@ class Autopilot(Commander):
                                        self.model, dt_s) if isinstance(command, OutputResidual) else None
         return self._offboard.throttles(command, self.cascade, baseline, s.omega_frd_radps, self.model, dt_s)
 
+    # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
+    def next_python_check_us(self, estimating: bool) -> int:
+        """The first tick that must run in Python for the autopilot's sake: the battery's, the
+        fence's and (flying on the estimate) the estimate's 10 Hz checks (µs)."""
+        stop = min(self._next_battery_check_us, self._next_fence_check_us)
+        return min(stop, self._next_ekf_check_us) if estimating else stop
+
+    def resume_after_quiet(self, now_us: int, readings: Readings, state: VehicleState, battery: BatteryState,
+                           target_pos_ned_m: Vec3, target_vel_ned_mps: Vec3) -> None:
+        """Take back the C loop's ticks: the last one's time, readings, state (the estimate, or the
+        truth), battery and GUIDED's position target (with the held heading)."""
+        self.now_us = now_us
+        self.readings = readings
+        self.state = state
+        self.battery = battery
+        self.last_target = NavTarget(position_mod.POS, position_mod.POS, target_pos_ned_m, target_vel_ned_mps,
+                                     yaw_rad=self.yaw_target)
+        self.recovery_point = self.launch.point if self.launch.phase is LaunchPhase.RECOVERING else None
+        self._idle_since_us = None
+
     def _idle_on_ground(self) -> tuple[float, ...]:
         self.cascade.reset()
         self.yaw_target = euler_from_quat(self.state.q_wxyz)[2]

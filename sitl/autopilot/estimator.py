@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 from sitl.autopilot import estimator_kernel
 from sitl.core.frames import Quat, Vec3, quat_conjugate, quat_multiply
@@ -216,6 +217,35 @@ class Estimator:
         sh[1] += dp[1]
         sh[2] += dv[0]
         sh[3] += dv[1]
+
+    # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
+    @property
+    def baro_ref(self) -> float | None:
+        """The barometer's reading of home (m), from its first sample (None before it)."""
+        return self._baro_ref
+
+    def quiet_layout(self, on: bool) -> tuple[float, ...]:
+        """The C loop's estimator block (32): on, x (14), GPS acceleration (3), g, KP_TILT, KP_YAW,
+        KI_BIAS, tilt trust, field heading, baro reference (NaN: none yet), BARO_K1..K3, the
+        history's shift (4)."""
+        ga, sh = self._gps_accel, self._shift
+        return (1.0 if on else 0.0, *self.x, ga[0], ga[1], ga[2], self.g, KP_TILT, KP_YAW, KI_BIAS,
+                TILT_TRUST_FRACTION, MAG_HEADING_RAD, math.nan if self._baro_ref is None else self._baro_ref,
+                BARO_K1, BARO_K2, BARO_K3, sh[0], sh[1], sh[2], sh[3])
+
+    def quiet_carried(self) -> tuple[float, ...]:
+        """What the C loop carries from tick to tick (7): rates (3), acceleration NED (3), baro innovation."""
+        return (*self.omega, *self.accel_ned, self._baro_innov)
+
+    def resume_after_quiet(self, x: Sequence[float], carried: Sequence[float], t_us: int, rows: bytes) -> None:
+        """Take back the C loop's estimate: ``x`` (14), ``carried`` as :meth:`quiet_carried`, the tick's
+        time and the history's rows (``bytes`` of doubles)."""
+        self.x[:] = x
+        self.omega = (carried[0], carried[1], carried[2])
+        self.accel_ned = (carried[3], carried[4], carried[5])
+        self._baro_innov = carried[6]
+        self.t_us = t_us
+        self._history.extend_bytes(rows, t_us)
 
     def jump(self, before_q: Quat, after_q: Quat, dv_ned_mps: Vec3) -> None:
         """The vehicle's state changed within one tick (an impulse, the thesis's state jump).

@@ -31,11 +31,12 @@ class LandDetector:
 
     def __init__(self, landed: bool = True) -> None:
         self.landed = landed
-        self._since_us: int | None = None
+        #: when the current "looks landed" began (µs; None: it does not look landed)
+        self.since_us: int | None = None
 
     def reset(self, landed: bool) -> None:
         self.landed = landed
-        self._since_us = None
+        self.since_us = None
 
     def update(self, now_us: int, altitude_m: float, speed_mps: float, collective_n: float,
                weight_n: float, resting: bool) -> Change:
@@ -43,16 +44,16 @@ class LandDetector:
         if self.landed:
             if altitude_m > LIFTOFF_ALT_M:
                 self.landed = False
-                self._since_us = None
+                self.since_us = None
                 return Change.LIFTOFF
             return Change.NONE
         low_thrust = collective_n < LOW_THRUST_FRACTION * weight_n
         if altitude_m < LAND_DETECT_ALT_M and speed_mps < LAND_DETECT_SPEED_MPS and (low_thrust or resting):
-            if self._since_us is None:
-                self._since_us = now_us
-            if (now_us - self._since_us) * 1e-6 >= LAND_DETECT_S:
+            if self.since_us is None:
+                self.since_us = now_us
+            if (now_us - self.since_us) * 1e-6 >= LAND_DETECT_S:
                 self.landed = True
                 return Change.TOUCHDOWN
         else:
-            self._since_us = None
+            self.since_us = None
         return Change.NONE

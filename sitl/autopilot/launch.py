@@ -82,7 +82,8 @@ class LaunchSequencer:
         self.tilt0_deg = 0.0
         self.t_launch_us = 0
         self.open_loop_end_us = 0
-        self._inside_since_us: int | None = None
+        #: when the vehicle last came within the recovery bounds (µs; None: outside them)
+        self.inside_since_us: int | None = None
         self.recovery_time_s: float | None = None
 
     def interlocks(self, armed: bool, landed: bool, altitude_m: float, min_alt_m: float,
@@ -109,7 +110,7 @@ class LaunchSequencer:
         self.tilt0_deg = tilt0_deg
         self.open_loop_end_us = t_us + open_loop_us
         self.phase = LaunchPhase.OPEN_LOOP if open_loop_us > 0 else LaunchPhase.RECOVERING
-        self._inside_since_us = None
+        self.inside_since_us = None
         self.recovery_time_s = None
 
     @property
@@ -127,12 +128,12 @@ class LaunchSequencer:
             self.phase = LaunchPhase.DONE
             return False
         if not within_recovery(pos, vel, q, self.point, self.tilt0_deg):
-            self._inside_since_us = None
+            self.inside_since_us = None
             return False
-        if self._inside_since_us is None:
-            self._inside_since_us = t_us
-        if (t_us - self._inside_since_us) * 1e-6 >= RECOVERY_HOLD_S:
-            self.recovery_time_s = (self._inside_since_us - self.t_launch_us) * 1e-6
+        if self.inside_since_us is None:
+            self.inside_since_us = t_us
+        if (t_us - self.inside_since_us) * 1e-6 >= RECOVERY_HOLD_S:
+            self.recovery_time_s = (self.inside_since_us - self.t_launch_us) * 1e-6
             self.phase = LaunchPhase.DONE
             return True
         return False

@@ -17,6 +17,7 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
+from sitl.autopilot import launch as launch_rules
 from sitl.autopilot.launch import RECOVERY_HOLD_S, tilt_deg, within_recovery
 from sitl.core.frames import Vec3, euler_from_quat, ned_to_body
 from sitl.physics.launch import Separation
@@ -141,6 +142,28 @@ class LaunchMonitor:
             self._vehicle_done = self._rocket_done = True
         r.complete = self._vehicle_done and (self._rocket_done or rocket is None)
 
+
+    # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
+    def quiet_layout(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
+        """The C loop's monitor block: its constants (15: 2 the rocket only / 1 tracking, t0, pitch
+        before, launch point N, E, tilt before, launch altitude, the recovery radius, altitude,
+        speed, tilt and hold, the observation limit, launch point D, period µs) and its state (6:
+        largest pitch excursion, tilt, drift, height loss, gain, hold start; -1: none)."""
+        r, p0 = self.report, self._pos0
+        constants = (2.0 if self._vehicle_done else 1.0, float(self.t0_us), self._pitch0, p0[0], p0[1], self._tilt0,
+                     r.launch_altitude_m, launch_rules.RECOVERY_RADIUS_M, launch_rules.RECOVERY_ALT_M,
+                     launch_rules.RECOVERY_SPEED_MPS, launch_rules.RECOVERY_TILT_DEG, RECOVERY_HOLD_S,
+                     OBSERVATION_LIMIT_S, p0[2], float(MONITOR_PERIOD_US))
+        state = (r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m, r.max_altitude_loss_m,
+                 r.max_altitude_gain_m, -1.0 if self._hold_start_us is None else float(self._hold_start_us))
+        return constants, state
+
+    def resume_after_quiet(self, state: tuple[float, ...]) -> None:
+        """Take back the C loop's looks (``state`` as :meth:`quiet_layout`'s)."""
+        r = self.report
+        r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m = state[0], state[1], state[2]
+        r.max_altitude_loss_m, r.max_altitude_gain_m = state[3], state[4]
+        self._hold_start_us = None if state[5] < 0.0 else int(state[5])
     def _track_vehicle(self, t_us: int, elapsed_s: float, state: VehicleState,
                        touchdown: Touchdown | None) -> None:
         r = self.report

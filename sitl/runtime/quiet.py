@@ -61,21 +61,65 @@ collective, desired attitude), the monitor's state, the battery now and as the l
 
 from __future__ import annotations
 
-import math
-from typing import Any
+from typing import Any, Protocol
 
 from sitl.autopilot import estimator as estimator_mod
 from sitl.autopilot import land_detector, launch
-from sitl.autopilot.control.position import POS, NavTarget
 from sitl.autopilot.launch import LaunchPhase
+from sitl.autopilot.autopilot import Autopilot
 from sitl.autopilot.modes import ModeId
+from sitl.autopilot.modes.guided import Guided
 from sitl.autopilot.nav import LEASH_M
 from sitl.core.engines import wants_compiled
 from sitl.physics import battery
 from sitl.physics.battery import BatteryState
-from sitl.physics.model import VehicleState
+from sitl.physics.model import QuadModel, VehicleState
+from sitl.physics.params import VehicleParams
+from sitl.physics.rocket import RocketState
 from sitl.physics.sensors import MAG_NED_GAUSS, BaroReading, ImuReading, Readings
 from sitl.runtime import launch_report
+from sitl.runtime.launch_report import LaunchMonitor
+from sitl.runtime.launcher import Launcher
+from sitl.runtime.sensor_suite import SensorSuite
+from sitl.runtime.touchdown import Touchdown
+from sitl.runtime.world import World
+
+class QuietSimulation(Protocol):
+    """What this module needs of the :class:`~sitl.runtime.simulation.Simulation` (which imports
+    this module, so it is named here by what it offers, not imported): public state and the
+    ``quiet_*``/``resume_after_quiet`` methods each class has for this loop."""
+
+    autopilot: Autopilot | None
+    batch_ticks: bool
+    t_us: int
+    quiet_declined_us: int
+    state: VehicleState
+    throttle: tuple[float, ...]
+    battery: BatteryState
+    launcher: Launcher
+    world: World
+    sensors: SensorSuite
+    model: QuadModel
+    vehicle: VehicleParams
+    rocket: RocketState | None
+    launch_monitor: LaunchMonitor | None
+    fly_rocket_in_step: bool
+    control_period_us: int
+    dt_us: int
+    battery_period_us: int
+
+    def launch_forces_active(self) -> bool: ...
+
+    def quiet_times(self) -> tuple[int, int, int, int, int | None]: ...
+
+    def resume_after_quiet(self, t_us: int, next_control_us: int, monitor_due_us: int, state: VehicleState,
+                           throttle: tuple[float, ...], battery: BatteryState, last_battery_us: int,
+                           next_battery_us: int) -> None: ...
+
+    def fly_rocket_to(self, t_us: int) -> RocketState: ...
+
+    def look_at_launch(self, touchdown: Touchdown | None = None) -> None: ...
+
 
 quiet_ticks: Any = None
 #: "c" when quiet ticks run in C, "off" when every tick runs in Python.
@@ -95,19 +139,15 @@ STOP_STEPS, STOP_TICK, STOP_AUTOPILOT, STOP_NOISE, STOP_PHYSICS, STOP_MONITOR, S
 _AT_TICK = (STOP_TICK, STOP_AUTOPILOT, STOP_NOISE)
 
 
-def why_not(sim: Any) -> str | None:
-    """None when the tick due now may start a quiet batch; otherwise the reason it may not.
-
-    ``sim`` is the :class:`~sitl.runtime.simulation.Simulation` (typed ``Any`` here: that module
-    imports this one), whose private state this module reads and writes as its own loop would.
-    """
+def why_not(sim: QuietSimulation) -> str | None:
+    """None when the tick due now may start a quiet batch; otherwise the reason it may not."""
     ap = sim.autopilot
     if quiet_ticks is None or not sim.batch_ticks:
         return "off"
-    if ap is None or ap.cascade._c_step is None:
+    if ap is None or not ap.cascade.compiled:
         return "no autopilot or no compiled cascade"
     t = sim.t_us
-    if t == sim._quiet_declined_us:
+    if t == sim.quiet_declined_us:
         return "the C loop left this tick to Python"
     if ap.offboard is not None:
         return "an offboard command"
@@ -116,6 +156,7 @@ def why_not(sim: Any) -> str | None:
     if ap.mode_id is not ModeId.GUIDED:
         return f"mode {ap.mode_id.name}"
     guided = ap.mode
+    assert isinstance(guided, Guided)
     if guided.velocity is not None:
         return "a velocity setpoint"
     phase = ap.launch.phase
@@ -131,31 +172,28 @@ def why_not(sim: Any) -> str | None:
     world = sim.world
     if world.faulty or world.pushing or (not world.calm and world.wind_held_until_us() is None):
         return "a fault, a push or a gust"
-    if ((sim._hold_throttle is not None and t < sim._hold_end_us)
-            or (sim._recoil is not None and t < sim._recoil_end_us)
-            or sim._tube_exit_us is not None or sim._push is not None):
+    if sim.launch_forces_active():
         return "a launch under way"
     rocket = sim.rocket
     monitor = sim.launch_monitor
     if monitor is not None and not monitor.report.complete and rocket is not None and not rocket.in_flight:
         return "the rocket's impact, for the launch report"
     estimating = ap.params.get_int("AHRS_EKF_TYPE") != estimator_mod.TRUTH
-    if estimating and sim.sensors._baro_on and ap.estimator._baro_ref is None:
+    if estimating and sim.sensors.baro_on and ap.estimator.baro_ref is None:
         return "the estimator's first barometer sample"
     if t >= _stop_tick_us(sim, estimating):
         return "a GPS solution or a 10 Hz check is due"
     return None
 
 
-def _stop_tick_us(sim: Any, estimating: bool) -> int:
+def _stop_tick_us(sim: QuietSimulation, estimating: bool) -> int:
     """The first tick Python must make: a GPS solution, the estimate's, battery's and fence's checks."""
     ap = sim.autopilot
     assert ap is not None
-    stop = min(sim.sensors._next_gps_us, ap._next_battery_check_us, ap._next_fence_check_us)
-    return min(stop, ap._next_ekf_check_us) if estimating else stop
+    return min(sim.sensors.next_gps_us, ap.next_python_check_us(estimating))
 
 
-def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
+def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
     """From the tick due now, run up to ``max_steps`` physics steps of quiet flight in C.
 
     Returns (whether anything was done, how many steps ran); (False, 0) when the
@@ -164,34 +202,26 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
     if why_not(sim) is not None:
         return False, 0
     ap = sim.autopilot
-    assert ap is not None
+    assert ap is not None and quiet_ticks is not None
     sensors, est, model = sim.sensors, ap.estimator, sim.model
     estimating = ap.params.get_int("AHRS_EKF_TYPE") != estimator_mod.TRUTH
     world = sim.world
     held = NONE if world.calm else world.wind_held_until_us()
     monitor = sim.launch_monitor
-    rocket = sim.rocket
-    flying_rocket = rocket is not None and rocket.in_flight and sim.fly_rocket_in_step
-    rocket_due = sim._rocket_t_us + launch_report.ROCKET_PERIOD_US if flying_rocket else NONE
-    times = (sim.t_us, sim._next_control_us, sim.control_period_us, sim.dt_us, max_steps,
-             _stop_tick_us(sim, estimating), held, sim._next_battery_us, sim._monitor_due_us, ap.now_us,
-             rocket_due, sensors._buf_i)
+    next_control, next_battery, monitor_due, last_battery, rocket_due = sim.quiet_times()
+    normals, noise_i = sensors.drawn_normals()
+    times = (sim.t_us, next_control, sim.control_period_us, sim.dt_us, max_steps, _stop_tick_us(sim, estimating),
+             held, next_battery, monitor_due, ap.now_us, NONE if rocket_due is None else rocket_due, noise_i)
     s = sim.state
     state = (*s.pos_ned_m, *s.vel_ned_mps, *s.q_wxyz, *s.omega_frd_radps, *s.rotor_radps)
-    sens = (sensors._acc_sigma, sensors._gyro_sigma, sensors._thr_min, *sensors._acc_bias, *sensors._gyro_bias,
-            sensors._mag_sigma, 1.0 if sensors._baro_on else 0.0, sensors._baro_sigma, sensors._baro_glitch,
-            sensors.local.home.alt_m, *MAG_NED_GAUSS)
-    ga, sh = est._gps_accel, est._shift
-    estc = (1.0 if estimating else 0.0, *est.x, ga[0], ga[1], ga[2], est.g, estimator_mod.KP_TILT,
-            estimator_mod.KP_YAW, estimator_mod.KI_BIAS, estimator_mod.TILT_TRUST_FRACTION,
-            estimator_mod.MAG_HEADING_RAD, math.nan if est._baro_ref is None else est._baro_ref,
-            estimator_mod.BARO_K1, estimator_mod.BARO_K2, estimator_mod.BARO_K3, sh[0], sh[1], sh[2], sh[3])
-    ld = ap.land_detector
+    sens = (*sensors.quiet_constants(), *MAG_NED_GAUSS)
+    estc = est.quiet_layout(estimating)
     guided = ap.mode
+    assert isinstance(guided, Guided)
     path = guided.path
-    carried = (*est.omega, *est.accel_ned, est._baro_innov, _stamp(ld._since_us), _stamp(ap.launch._inside_since_us),
+    carried = (*est.quiet_carried(), _stamp(ap.land_detector.since_us), _stamp(ap.launch.inside_since_us),
                path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0,
-               float(sim._last_battery_us))
+               float(last_battery))
     b, bp = sim.battery, sim.vehicle.battery
     battery_c = (b.consumed_mah, b.voltage_v, b.current_a, sim.vehicle.rotor.torque_coeff_nm_per_radps2,
                  bp.capacity_mah, float(bp.cells), bp.power_efficiency, bp.avionics_current_a,
@@ -210,20 +240,11 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
                     *path.end, LEASH_M)
     else:
         guided_c = (0.0, *hold, ap.yaw_target, *(0.0,) * 12, LEASH_M)
-    cas = ap.cascade
-    cascade_c = (1.0 if cas.saturated else 0.0, cas.last_collective_n, cas._spin_min)
+    gains, pid_state, packed_model, cascade_c = ap.cascade.quiet_layout(ap.model)
     if monitor is not None and not monitor.report.complete:
-        r = monitor.report
-        p0 = monitor._pos0
-        monc = (2.0 if monitor.vehicle_done else 1.0, float(monitor.t0_us), monitor._pitch0, p0[0], p0[1],
-                monitor._tilt0, r.launch_altitude_m, launch.RECOVERY_RADIUS_M, launch.RECOVERY_ALT_M,
-                launch.RECOVERY_SPEED_MPS, launch.RECOVERY_TILT_DEG, launch_report.RECOVERY_HOLD_S,
-                launch_report.OBSERVATION_LIMIT_S, p0[2], float(launch_report.MONITOR_PERIOD_US))
-        mon = (r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m, r.max_altitude_loss_m, r.max_altitude_gain_m,
-               _stamp(monitor._hold_start_us))
+        monc, mon = monitor.quiet_layout()
     else:
-        monc = (0.0,) * 15
-        mon = (0.0,) * 6
+        monc, mon = (0.0,) * 15, (0.0,) * 6
 
     def wind_hook(t_us: int, alt_m: float, air_mps: float) -> tuple[float, float, float, int]:
         w = world.update(t_us, alt_m, air_mps)
@@ -231,24 +252,24 @@ def fly(sim: Any, max_steps: int) -> tuple[bool, int]:
         return w[0], w[1], w[2], NONE if h is None else h
 
     def rocket_hook(t_us: int) -> int:
-        rocket = sim._fly_rocket_to(t_us)
+        rocket = sim.fly_rocket_to(t_us)
         return t_us + launch_report.ROCKET_PERIOD_US if rocket.in_flight else NONE
 
     out, sens_rows, est_rows = quiet_ticks(
         times, state, sim.throttle, world.wind_ned_mps, model.constants, model.rotors.max_speed_radps, battery_c,
-        sens, sensors._buf, estc, carried, land, launch_c, guided_c, cas._gains, cas._pid_state,
-        cas._pack_model(ap.model), cascade_c, monc, mon, (wind_hook, rocket_hook))
+        sens, normals, estc, carried, land, launch_c, guided_c, gains, pid_state, packed_model, cascade_c,
+        monc, mon, (wind_hook, rocket_hook))
     why, steps, ticks = out[0]
     if ticks == 0 and steps == 0:
         if why in _AT_TICK:
-            sim._quiet_declined_us = sim.t_us
+            sim.quiet_declined_us = sim.t_us
         return False, 0
     _write_back(sim, out, estimating, sens_rows, est_rows)
     if why in _AT_TICK:
-        sim._quiet_declined_us = sim.t_us
+        sim.quiet_declined_us = sim.t_us
     monitor = sim.launch_monitor
     if why == STOP_MONITOR or (why == STOP_ROCKET and monitor is not None and not monitor.report.complete):
-        sim._look_at_launch()  # the look the C loop left to Python (the rocket's impact is one)
+        sim.look_at_launch()  # the look the C loop left to Python (the rocket's impact is one)
     return True, steps
 
 
@@ -260,67 +281,45 @@ def _unstamp(v: float) -> int | None:
     return None if v < 0.0 else int(v)
 
 
-def _write_back(sim: Any, out: tuple, estimating: bool, sens_rows: bytes, est_rows: bytes) -> None:
-    """Put the C loop's state where the Python loop keeps it (as if Python had run those ticks; the
-    first thing a batch does is a tick, so every batch written back has made one)."""
+def _write_back(sim: QuietSimulation, out: tuple, estimating: bool, sens_rows: bytes, est_rows: bytes) -> None:
+    """Hand the C loop's state back to the objects that keep it (as if Python had run those ticks;
+    the first thing a batch does is a tick, so every batch written back has made one)."""
     ap = sim.autopilot
     assert ap is not None
     tm = out[1]
     t_us, next_control, _held, next_battery, monitor_due, ap_now, _rocket_due, tick_t, noise_i, last_battery = tm
     x = out[2]
-    sim.t_us = t_us
-    sim._next_control_us = next_control
-    sim._monitor_due_us = monitor_due
-    sim.state = VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
-                             (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False)
-    sim.throttle = out[3]
-    sim.battery = BatteryState(*out[16])
-    sim._last_battery_us, sim._next_battery_us = last_battery, next_battery
+    sim.resume_after_quiet(t_us, next_control, monitor_due,
+                           VehicleState((x[0], x[1], x[2]), (x[3], x[4], x[5]), (x[6], x[7], x[8], x[9]),
+                                        (x[10], x[11], x[12]), (x[13], x[14], x[15], x[16]), False),
+                           out[3], BatteryState(*out[16]), last_battery, next_battery)
     sensors = sim.sensors
-    sensors._buf_i = noise_i
-    sensors._history.extend_bytes(sens_rows, tick_t)
     imu = out[8]
-    baro = BaroReading(out[10][0], out[10][1]) if sensors._baro_on else None
-    if baro is not None:
-        sensors.last_baro = baro
-    readings = sensors.last = Readings(tick_t, ImuReading((imu[0], imu[1], imu[2]), (imu[3], imu[4], imu[5])), baro,
-                                       None, out[9])
-    ap.now_us = ap_now
-    ap.readings = readings
+    baro = BaroReading(out[10][0], out[10][1]) if sensors.baro_on else None
+    readings = Readings(tick_t, ImuReading((imu[0], imu[1], imu[2]), (imu[3], imu[4], imu[5])), baro, None, out[9])
+    sensors.resume_after_quiet(noise_i, sens_rows, tick_t, readings, baro)
     tx = out[7]
+    rotors = (tx[13], tx[14], tx[15], tx[16])
     if estimating:
         est = ap.estimator
-        e, extra = out[5], out[6]
-        est.x[:] = e
-        est.omega = (extra[0], extra[1], extra[2])
-        est.accel_ned = (extra[3], extra[4], extra[5])
-        est._baro_innov = extra[6]
-        est.t_us = tick_t
-        est._history.extend_bytes(est_rows, tick_t)
-        ap.state = VehicleState((e[4], e[5], e[6]), (e[7], e[8], e[9]), (e[0], e[1], e[2], e[3]), est.omega,
-                                (tx[13], tx[14], tx[15], tx[16]), False)
+        e = out[5]
+        est.resume_after_quiet(e, out[6], tick_t, est_rows)
+        state = VehicleState((e[4], e[5], e[6]), (e[7], e[8], e[9]), (e[0], e[1], e[2], e[3]), est.omega, rotors, False)
     else:
-        ap.state = VehicleState((tx[0], tx[1], tx[2]), (tx[3], tx[4], tx[5]), (tx[6], tx[7], tx[8], tx[9]),
-                                (tx[10], tx[11], tx[12]), (tx[13], tx[14], tx[15], tx[16]), False)
-    ap.battery = BatteryState(*out[17])
+        state = VehicleState((tx[0], tx[1], tx[2]), (tx[3], tx[4], tx[5]), (tx[6], tx[7], tx[8], tx[9]),
+                             (tx[10], tx[11], tx[12]), rotors, False)
+    tg = out[11]
+    ap.resume_after_quiet(ap_now, readings, state, BatteryState(*out[17]), (tg[0], tg[1], tg[2]), (tg[3], tg[4], tg[5]))
     carried = out[12]
-    ap.land_detector._since_us = _unstamp(carried[0])
-    ap.launch._inside_since_us = _unstamp(carried[1])
-    path = ap.mode.path
+    ap.land_detector.since_us = _unstamp(carried[0])
+    ap.launch.inside_since_us = _unstamp(carried[1])
+    guided = ap.mode
+    assert isinstance(guided, Guided)
+    path = guided.path
     if path is not None:
         path.s_m, path.speed_mps = carried[2], carried[3]
-    tg = out[11]
-    ap.last_target = NavTarget(POS, POS, (tg[0], tg[1], tg[2]), (tg[3], tg[4], tg[5]), yaw_rad=ap.yaw_target)
-    ap.recovery_point = ap.launch.point if ap.launch.phase is LaunchPhase.RECOVERING else None
-    ap._idle_since_us = None
-    cas, c = ap.cascade, out[14]
-    cas._pid_state = list(out[13])
-    cas.saturated = c[0] != 0.0
-    cas.last_collective_n = c[1]
-    cas.desired_q_wxyz = (c[2], c[3], c[4], c[5])
+    c = out[14]
+    ap.cascade.resume_after_quiet(out[13], c[0] != 0.0, c[1], (c[2], c[3], c[4], c[5]))
     monitor = sim.launch_monitor
     if monitor is not None and not monitor.report.complete and not monitor.vehicle_done:
-        r, m = monitor.report, out[15]
-        r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m = m[0], m[1], m[2]
-        r.max_altitude_loss_m, r.max_altitude_gain_m = m[3], m[4]
-        monitor._hold_start_us = _unstamp(m[5])
+        monitor.resume_after_quiet(out[15])

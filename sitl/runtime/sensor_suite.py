@@ -103,6 +103,38 @@ class SensorSuite:
         self._buf = []
         self._buf_i = 0
 
+    # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
+    @property
+    def baro_on(self) -> bool:
+        """The barometer is simulated (``SIM_BARO_DISABLE`` 0)."""
+        return self._baro_on
+
+    @property
+    def next_gps_us(self) -> int:
+        """When the next GPS solution is due (µs)."""
+        return self._next_gps_us
+
+    def quiet_constants(self) -> tuple[float, ...]:
+        """The C loop's sensor constants (16): accel σ, gyro σ (rad/s), the noise throttle, accel bias
+        (3), gyro bias (3), compass σ, baro on, baro σ, baro glitch, home altitude."""
+        return (self._acc_sigma, self._gyro_sigma, self._thr_min, *self._acc_bias, *self._gyro_bias,
+                self._mag_sigma, 1.0 if self._baro_on else 0.0, self._baro_sigma, self._baro_glitch,
+                self.local.home.alt_m)
+
+    def drawn_normals(self) -> tuple[list[float], int]:
+        """The block of normals drawn ahead and the index of the next unused one."""
+        return self._buf, self._buf_i
+
+    def resume_after_quiet(self, noise_index: int, truth_rows: bytes, tick_t_us: int,
+                           readings: sensors.Readings, baro: sensors.BaroReading | None) -> None:
+        """Take back what the C loop did: normals used up to ``noise_index``, the GPS delay line's
+        rows (``bytes`` of doubles, :class:`~sitl.core.history.History`), the last readings."""
+        self._buf_i = noise_index
+        self._history.extend_bytes(truth_rows, tick_t_us)
+        if baro is not None:
+            self.last_baro = baro
+        self.last = readings
+
     def _normals(self, n: int) -> list[float]:
         """``n`` standard normal draws, taken from a block drawn ahead (one numpy call per
         ``NORMAL_BLOCK`` draws instead of one per reading; the same sequence either way)."""

@@ -169,7 +169,8 @@ class Simulation:
         self.fly_rocket_in_step = True
         #: run quiet flight's ticks in C (:mod:`sitl.runtime.quiet`; the same floats as in Python)
         self.batch_ticks = quiet.ENGINE == "c"
-        self._quiet_declined_us = -1
+        #: the tick whose quiet batch the C loop declined (it runs in Python; -1: none)
+        self.quiet_declined_us = -1
         self.t_us = 0
         self.reset()
 
@@ -228,7 +229,7 @@ class Simulation:
         self.seed = int(seed)
         self.rng.bit_generator.state = np.random.PCG64(self.seed).state  # what default_rng(seed) holds
         self.t_us = 0
-        self._quiet_declined_us = -1
+        self.quiet_declined_us = -1
         self.events.clear()
         if self.autopilot is not None:
             self.autopilot.now_us = 0
@@ -550,14 +551,44 @@ class Simulation:
         rocket = self.rocket
         if rocket is not None and rocket.in_flight and self.fly_rocket_in_step \
                 and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
-            rocket = self._fly_rocket_to(t_us)
+            rocket = self.fly_rocket_to(t_us)
         monitor = self.launch_monitor
         if monitor is not None and not monitor.report.complete and (
                 touchdown is not None or t_us >= self._monitor_due_us
                 or (rocket is not None and not rocket.in_flight)):
-            self._look_at_launch(touchdown)
+            self.look_at_launch(touchdown)
 
-    def _fly_rocket_to(self, t_us: int) -> RocketState:
+    # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
+    def launch_forces_active(self) -> bool:
+        """A launch acts on the vehicle now: the thesis model's held throttle, a recoil pulse, the
+        rocket still in the tube, or a push (these need the step-by-step loop)."""
+        t = self.t_us
+        return ((self._hold_throttle is not None and t < self._hold_end_us)
+                or (self._recoil is not None and t < self._recoil_end_us)
+                or self._tube_exit_us is not None or self._push is not None)
+
+    def quiet_times(self) -> tuple[int, int, int, int, int | None]:
+        """(next control tick, next battery tick, next launch-monitor look, last battery tick, the
+        rocket's next 100 Hz step or None when it is not flown here), all µs."""
+        rocket = self.rocket
+        flying = rocket is not None and rocket.in_flight and self.fly_rocket_in_step
+        return (self._next_control_us, self._next_battery_us, self._monitor_due_us, self._last_battery_us,
+                self._rocket_t_us + ROCKET_PERIOD_US if flying else None)
+
+    def resume_after_quiet(self, t_us: int, next_control_us: int, monitor_due_us: int, state: VehicleState,
+                           throttle: tuple[float, ...], battery: BatteryState, last_battery_us: int,
+                           next_battery_us: int) -> None:
+        """Take back the C loop's steps: the time, the next tick and look, the state, the
+        throttles and the battery with its ticks."""
+        self.t_us = t_us
+        self._next_control_us = next_control_us
+        self._monitor_due_us = monitor_due_us
+        self.state = state
+        self.throttle = throttle
+        self.battery = battery
+        self._last_battery_us, self._next_battery_us = last_battery_us, next_battery_us
+
+    def fly_rocket_to(self, t_us: int) -> RocketState:
         """Fly the rocket from its last time to ``t_us`` (its impact, if it lands on the way, is an event)."""
         assert self.rocket is not None
         rocket = self.rocket = self._fly_rocket(self.rocket, t_us - self._rocket_t_us)
@@ -566,7 +597,7 @@ class Simulation:
             self.events.append(RocketImpact(rocket.pos_ned_m))
         return rocket
 
-    def _look_at_launch(self, touchdown: Touchdown | None = None) -> None:
+    def look_at_launch(self, touchdown: Touchdown | None = None) -> None:
         """The launch monitor's look at the vehicle and the rocket now (and the report, once complete)."""
         monitor = self.launch_monitor
         assert monitor is not None

@@ -153,3 +153,33 @@ def test_services_never_see_the_simulation():
     for f in (PKG / "mavlink" / "services").glob("*.py"):
         text = f.read_text(encoding="utf-8")
         assert "ctx.sim." not in text and "sitl.runtime.simulation" not in text, f.name
+
+
+#: private names a module may use on an object other than ``self``, and why
+PRIVATE_ALLOWED = {
+    "_replace": "NamedTuple's public API (VehicleState)",
+    "_asdict": "NamedTuple's public API",
+    "_fields": "NamedTuple's public API",
+}
+#: (module, name) pairs allowed because the object is of the module's own class
+PRIVATE_SAME_CLASS = {
+    ("mavlink/vehicle.py", "_dispatch"): "a vehicle hands a packet to its peer, another MavlinkVehicle",
+}
+
+
+def test_no_private_attribute_is_read_or_written_across_classes():
+    # A class's underscore names are its own: another class (quiet flight's loop included) goes through
+    # its public methods (quiet_layout / resume_after_quiet ...), so renaming a private field breaks
+    # nothing elsewhere and a type checker sees every use.
+    found = []
+    for f in PKG.rglob("*.py"):
+        rel = str(f.relative_to(PKG))
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if not (isinstance(node, ast.Attribute) and node.attr.startswith("_") and not node.attr.startswith("__")):
+                continue
+            if isinstance(node.value, ast.Name) and node.value.id in ("self", "cls"):
+                continue
+            if node.attr in PRIVATE_ALLOWED or (rel, node.attr) in PRIVATE_SAME_CLASS:
+                continue
+            found.append(f"{rel}:{node.lineno}: {ast.unparse(node)}")
+    assert not found, "private attributes used across classes:\n" + "\n".join(found)

@@ -43,8 +43,8 @@ def _snapshot(sim: Simulation) -> tuple:
             sim._monitor_due_us, sim.sensors.last, sim.sensors.last_baro, tuple(sim.sensors._history),
             sim.sensors._buf_i, ap.now_us, ap.state, ap.battery, ap.last_target, ap.recovery_point, ap.mode_id,
             tuple(ap.estimator.x), ap.estimator.omega, ap.estimator.accel_ned, tuple(ap.estimator._history),
-            ap.estimator._baro_innov, ap.land_detector.landed, ap.land_detector._since_us,
-            ap.launch.phase, ap.launch._inside_since_us, ap.launch.recovery_time_s, tuple(ap.cascade._pid_state),
+            ap.estimator._baro_innov, ap.land_detector.landed, ap.land_detector.since_us,
+            ap.launch.phase, ap.launch.inside_since_us, ap.launch.recovery_time_s, tuple(ap.cascade._pid_state),
             ap.cascade.saturated, ap.cascade.last_collective_n, ap.cascade.desired_q_wxyz,
             None if m is None else m.report.as_dict(), None if m is None else m._hold_start_us,
             [str(e) for e in sim.events._items])

@@ -14,6 +14,7 @@ controllers run.  Both give the same throttles.
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 from sitl.autopilot.control import engine
 from sitl.autopilot.control.attitude import (
@@ -82,6 +83,27 @@ class ControlCascade:
                  model.rotor_max_thrust_n, *[v for row in model.alloc_inv for v in row], *model.rate_output_gain)
             self._models[key] = t
         return t
+
+    # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
+    @property
+    def compiled(self) -> bool:
+        """The compiled tick runs (:mod:`.engine`); quiet flight needs it."""
+        return self._c_step is not None
+
+    def quiet_layout(self, model: ControlModel) -> tuple[tuple[float, ...], list[float], tuple[float, ...],
+                                                         tuple[float, ...]]:
+        """The C loop's cascade block: gains (42) and PID states (24) in :mod:`.engine`'s layout, the
+        model (28), and (saturated, last collective N, MOT_SPIN_MIN)."""
+        return (self._gains, self._pid_state, self._pack_model(model),
+                (1.0 if self.saturated else 0.0, self.last_collective_n, self._spin_min))
+
+    def resume_after_quiet(self, pid_state: Sequence[float], saturated: bool, collective_n: float,
+                           desired_q_wxyz: Quat) -> None:
+        """Take back the C loop's cascade state."""
+        self._pid_state = list(pid_state)
+        self.saturated = saturated
+        self.last_collective_n = collective_n
+        self.desired_q_wxyz = desired_q_wxyz
 
     def reset(self) -> None:
         """Forget the integrators (on the ground, after an open-loop window, at arming)."""
