@@ -133,3 +133,35 @@ def test_why_not_names_what_keeps_a_tick_in_python():
     assert quiet.why_not(sim) == "mode LOITER"
     sim.batch_ticks = False
     assert quiet.why_not(sim) == "off"
+
+
+def test_a_study_run_is_the_same_row_with_quiet_flight_or_without(monkeypatch):
+    # The dispersion set-up, the main workload: the rocket not flown step by step
+    # (fly_rocket_in_step False), a stop on the very step the vehicle's report is final
+    # (step(until=)), then the rocket's coast to its impact.  One study run each way.
+    from sitl.config import load_vehicle as load
+    from sitl.study.runs import run_one
+    from sitl.study.spec import parse_study
+
+    study = parse_study({"name": "q", "runs": 1, "seed": 5, "settle_s": 0.5, "max_duration_s": 8.0,
+                         "launch": {"velocity_mps": 70.0, "model": "momentum", "recoil_fraction": 0.06},
+                         "environment": {"wind_speed_mps": 6.0, "wind_from_deg": 40.0, "turbulence_mps": 1.0},
+                         "params": {"SIM_GYR1_RND": 0.5, "SIM_ACC1_RND": 0.2}}, "<test>")
+    cfg = load("default")
+    steps_in_c = collections.Counter()
+    fly = quiet.fly
+
+    def counting(sim, n):
+        progressed, ran = fly(sim, n)
+        steps_in_c["steps"] += ran
+        return progressed, ran
+
+    monkeypatch.setattr(quiet, "fly", counting)
+    monkeypatch.setattr(quiet, "ENGINE", "off")  # a new Simulation's batch_ticks follows it
+    python_row = run_one(study, cfg, 0, 0)
+    assert steps_in_c["steps"] == 0
+    monkeypatch.setattr(quiet, "ENGINE", "c")
+    c_row = run_one(study, cfg, 0, 0)
+    assert steps_in_c["steps"] > 1000  # most of the settle and the recovery's hold ran in C
+    assert python_row["recovered"] and python_row["rocket_impact_n_m"] is not None
+    assert python_row == c_row
