@@ -87,7 +87,7 @@ def main(argv: list[str] | None = None) -> int:
                            else "momentum")
     if args.plot is not None:
         try:
-            import matplotlib  # noqa: F401
+            import matplotlib  # noqa: F401 - imported only to tell whether matplotlib is installed
         except ImportError:
             print("--plot needs matplotlib: pip install -e '.[plot]'", file=sys.stderr)
             return 2

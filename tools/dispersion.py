@@ -40,8 +40,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.workers is not None and args.scheduler is not None:
         ap.error("--workers is for the local cluster; a --scheduler has its own workers")
     try:
-        import dask.distributed  # noqa: F401
-        import pyarrow  # noqa: F401
+        import dask.distributed  # noqa: F401 - imported only to tell whether the study extra is installed
+        import pyarrow  # noqa: F401 - imported only to tell whether the study extra is installed
         import tqdm
     except ImportError as exc:
         print(f"dispersion: {exc.name} is missing: pip install -e '.[study]'", file=sys.stderr)

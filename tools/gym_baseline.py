@@ -44,7 +44,7 @@ def main(argv: list[str] | None = None) -> int:
     if not 0 <= args.seed < 2**62:
         ap.error("--seed must be 0..2^62")
     try:
-        import gymnasium  # noqa: F401
+        import gymnasium  # noqa: F401 - imported only to tell whether the gym extra is installed
     except ImportError:
         print("gym_baseline: gymnasium is missing: pip install -e '.[gym]'", file=sys.stderr)
         return 2

@@ -68,7 +68,7 @@ def as_real(v: object) -> Value:
         if v.imag != 0.0:
             return None
         v = v.real
-    x = float(v)  # type: ignore[arg-type]
+    x = float(v)  # type: ignore[arg-type]  # None and NaN are handled above: v is a number here
     return x if math.isfinite(x) else None
 
 

@@ -11,7 +11,7 @@ from typing import Any
 import matplotlib
 
 matplotlib.use("Agg")  # files, never a window
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt  # noqa: E402 - matplotlib.use('Agg') must come before pyplot
 
 
 def bisection_figures(result: Any, function: str, out_dir: Path) -> list[Path]:

@@ -53,8 +53,8 @@ class TelemetryLogger:
         self.client = client
         out_dir.mkdir(parents=True, exist_ok=True)
         # Written here, not by pymavlink: its UDP connection does not log what it receives.
-        self._tlog = open(tlog, "wb") if tlog is not None else None  # noqa: SIM115
-        self._files = {n: open(out_dir / f"{n}.csv", "w", newline="") for n in FILES}  # noqa: SIM115
+        self._tlog = open(tlog, "wb") if tlog is not None else None  # noqa: SIM115 - open for the logger's life, closed by its close()
+        self._files = {n: open(out_dir / f"{n}.csv", "w", newline="") for n in FILES}  # noqa: SIM115 - open for the logger's life, closed by its close()
         self._writers = {n: csv.writer(f) for n, f in self._files.items()}
         for n, w in self._writers.items():
             w.writerow(HEADERS[n])

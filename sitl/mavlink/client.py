@@ -22,11 +22,11 @@ from typing import Any, Callable, Iterable, Iterator
 
 os.environ.setdefault("MAVLINK20", "1")  # before pymavlink.mavutil is imported
 
-from pymavlink import mavutil  # noqa: E402
+from pymavlink import mavutil  # noqa: E402 - MAVLINK20 must be set before pymavlink is imported
 
-from sitl.autopilot.mission.items import MissionItem  # noqa: E402
-from sitl.mavlink.dialect import MAV  # noqa: E402
-from sitl.mavlink.items import item_to_message, items_to_messages  # noqa: E402
+from sitl.autopilot.mission.items import MissionItem  # noqa: E402 - after pymavlink, for the same reason
+from sitl.mavlink.dialect import MAV  # noqa: E402 - after pymavlink, for the same reason
+from sitl.mavlink.items import item_to_message, items_to_messages  # noqa: E402 - after pymavlink, for the same reason
 
 #: Our client identity: not 255/190 (MAVSDK ignores that pair) and not 245.
 CLIENT_SYSID = 250

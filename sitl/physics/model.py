@@ -143,7 +143,7 @@ class QuadModel:
     def hover_throttles(self) -> Rotor4:
         """Throttles (0..1) that hold :meth:`hover_rotor_speeds` at steady state."""
         m = self.rotors.max_speed_radps
-        return tuple(w / m for w in self.hover_rotor_speeds())  # type: ignore[return-value]
+        return tuple(w / m for w in self.hover_rotor_speeds())  # type: ignore[return-value]  # a vector built by a generator: mypy sees tuple[float, ...]
 
 
 def commanded_speeds(throttle: Sequence[float], max_speed_radps: float) -> Rotor4:

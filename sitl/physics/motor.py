@@ -53,7 +53,7 @@ class Motor:
 
     @property
     def total_impulse_ns(self) -> float:
-        return self._cum[-1]  # type: ignore[attr-defined]
+        return self._cum[-1]  # type: ignore[attr-defined]  # _cum is set in __post_init__ of a frozen dataclass
 
     @property
     def dry_kg(self) -> float:
@@ -79,7 +79,7 @@ class Motor:
             return self.total_impulse_ns
         i = bisect.bisect_right(ts, t_s)
         f = self.thrust(t_s)
-        return self._cum[i - 1] + 0.5 * (self.thrust_n[i - 1] + f) * (t_s - ts[i - 1])  # type: ignore[attr-defined]
+        return self._cum[i - 1] + 0.5 * (self.thrust_n[i - 1] + f) * (t_s - ts[i - 1])  # type: ignore[attr-defined]  # _cum is set in __post_init__ of a frozen dataclass
 
     def mass(self, t_s: float) -> float:
         """The motor's mass (kg) ``t_s`` after ignition: propellant burnt in proportion to impulse."""

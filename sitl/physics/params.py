@@ -213,4 +213,4 @@ class VehicleParams:
                     eye * (dr[0] ** 2 + dr[1] ** 2 + dr[2] ** 2) - dr[i] * dr[j]
                 )
                 inertia[i][j] = iq + ir
-        return MassProperties(m, com, tuple(tuple(row) for row in inertia))  # type: ignore[arg-type]
+        return MassProperties(m, com, tuple(tuple(row) for row in inertia))  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]

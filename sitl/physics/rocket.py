@@ -69,8 +69,8 @@ def rocket_step(state: RocketState, dt_s: float, mass_kg: float, drag_area_m2: f
         # Ground: interpolate the crossing of down = 0 inside the step.
         frac = p[2] / (p[2] - p1[2]) if p1[2] != p[2] else 1.0
         impact = tuple(a + frac * (b - a) for a, b in zip(p, p1))
-        return RocketState((impact[0], impact[1], 0.0), v1, in_flight=False)  # type: ignore[arg-type]
-    return RocketState(p1, v1)  # type: ignore[arg-type]
+        return RocketState((impact[0], impact[1], 0.0), v1, in_flight=False)  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
+    return RocketState(p1, v1)  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
 
 
 def wind_at(profile: WindProfile, altitude_m: float) -> Vec3:

@@ -111,7 +111,7 @@ def free_step(pos: Vec3, vel: Vec3, t_s: float, dt_s: float, body: RocketBody, g
     s = dt_s / 6.0
     p = tuple(pos[i] + s * (k1p[i] + 2 * k2p[i] + 2 * k3p[i] + k4p[i]) for i in range(3))
     v = tuple(vel[i] + s * (k1v[i] + 2 * k2v[i] + 2 * k3v[i] + k4v[i]) for i in range(3))
-    return p, v  # type: ignore[return-value]
+    return p, v  # type: ignore[return-value]  # a vector built by a generator: mypy sees tuple[float, ...]
 
 
 def rail_acceleration(t_s: float, body: RocketBody, u_ned: Vec3, g: float, friction: float,

@@ -50,8 +50,8 @@ class RotorSet:
             rotor.torque_coeff_nm_per_radps2,
             rotor.time_constant_s,
             rotor.max_speed_radps,
-            tuple(p[0] - com_frd_m[0] for p in pos),  # type: ignore[arg-type]
-            tuple(p[1] - com_frd_m[1] for p in pos),  # type: ignore[arg-type]
+            tuple(p[0] - com_frd_m[0] for p in pos),  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
+            tuple(p[1] - com_frd_m[1] for p in pos),  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
             frame.yaw_factors(),
         )
 
@@ -93,7 +93,7 @@ class RotorSet:
         thrusts = np.linalg.solve(self.allocation_matrix(), [collective_n, *torque_frd_nm])
         if np.any(thrusts < 0.0):
             raise ValueError(f"wrench needs negative rotor thrust: {thrusts}")
-        return tuple(float(math.sqrt(t / self.thrust_coeff)) for t in thrusts)  # type: ignore[return-value]
+        return tuple(float(math.sqrt(t / self.thrust_coeff)) for t in thrusts)  # type: ignore[return-value]  # a vector built by a generator: mypy sees tuple[float, ...]
 
 
 def motor_lag(omega: Rotor4, omega_cmd: Rotor4, decay: float) -> Rotor4:

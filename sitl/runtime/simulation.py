@@ -304,7 +304,7 @@ class Simulation:
         """
         speed: float | None = rocket_speed_mps
         if self.vehicle.rocket.motor is not None:
-            default = model if model is not None else self.launch_settings().model  # type: ignore[union-attr]
+            default = model if model is not None else self.launch_settings().model  # type: ignore[union-attr]  # no overrides: the launcher's own settings, never a Refusal
             if not math.isfinite(rocket_speed_mps) or rocket_speed_mps == 0.0:
                 speed, model = None, "tube"
             elif default == "tube":
@@ -317,13 +317,13 @@ class Simulation:
         if refusal is None and self.autopilot is not None:
             refusal = self.autopilot.launch_interlocks()
         if refusal is None:
-            refusal = check_launch(speed, settings, self.state, self.rocket_loaded,  # type: ignore[arg-type]
+            refusal = check_launch(speed, settings, self.state, self.rocket_loaded,  # type: ignore[arg-type]  # a Refusal of the settings set refusal: here it is LaunchSettings
                                    self.armed, self.vehicle)
         if refusal is not None:
             self.events.status(f"Launch refused: {refusal.reason}", Severity.WARNING)
             return LaunchOutcome(False, refusal)
         before = self.state
-        sep = separate(before, speed, settings, self.vehicle, self.dt_us)  # type: ignore[arg-type]
+        sep = separate(before, speed, settings, self.vehicle, self.dt_us)  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
         if speed is None:
             speed = sep.tube_exit_speed_mps
         self.rocket_loaded = False
@@ -627,8 +627,8 @@ class Simulation:
         w = body_to_ned(s.q_wxyz, cross(s.omega_frd_radps, r))
         un = body_to_ned(s.q_wxyz, u)
         ve = self._tube_exit_speed
-        self.rocket = RocketState(tuple(s.pos_ned_m[i] + p[i] for i in range(3)),  # type: ignore[arg-type]
-                                  tuple(s.vel_ned_mps[i] + w[i] + un[i] * ve for i in range(3)))  # type: ignore[arg-type]
+        self.rocket = RocketState(tuple(s.pos_ned_m[i] + p[i] for i in range(3)),  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
+                                  tuple(s.vel_ned_mps[i] + w[i] + un[i] * ve for i in range(3)))  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
         self._rocket_t_us = t_us
         self.events.status(f"Rocket out of the tube at {ve:.1f} m/s")
 

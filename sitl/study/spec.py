@@ -280,7 +280,7 @@ def parse_study(data: Any, source: str, runs_override: int | None = None) -> Stu
         checked = [parse_quantity(v, f"sweep.{key}[{i}]", problems, text_ok=sub == "model")
                    for i, v in enumerate(values)]
         if all(c is not None and c.kind == "const" for c in checked):
-            sweep[dotted] = tuple(c.args[0] for c in checked)  # type: ignore[union-attr]
+            sweep[dotted] = tuple(c.args[0] for c in checked)  # type: ignore[union-attr]  # every entry checked not None just above
         else:
             problems.append(f"sweep.{key}: each value must be a constant")
     if problems:

@@ -213,4 +213,4 @@ def mix(collective_n: float, torque_frd_nm: Vec3, model: ControlModel,
     if shift:
         saturated = True
     out = tuple(math.sqrt(max(t + shift, 0.0) / t_max) for t in thrusts)
-    return out, saturated  # type: ignore[return-value]
+    return out, saturated  # type: ignore[return-value]  # four throttles built by a comprehension: mypy sees a list

@@ -63,7 +63,7 @@ def separate(state: VehicleState, rocket_speed_mps: float, settings: LaunchSetti
         dl = cross(r, _scale(u_frd, -j))
         dw = tuple(sum(i_inv[i][k] * dl[k] for k in range(3)) for i in range(3))
         quad = VehicleState(b.quad_pos_ned_m, _add(v_q, dv), state.q_wxyz,
-                            _add(state.omega_frd_radps, dw), state.rotor_radps, False)  # type: ignore[arg-type]
+                            _add(state.omega_frd_radps, dw), state.rotor_radps, False)  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
         recoil = None
     else:
         quad = VehicleState(b.quad_pos_ned_m, v_q, state.q_wxyz, state.omega_frd_radps, state.rotor_radps, False)

@@ -144,7 +144,7 @@ def separate(state: VehicleState, rocket_speed_mps: float | None, settings: Laun
     # average load, for the record (and what a caller without the profile would apply).
     weights = [min(dt_us, duration_us - k * dt_us) * 1e-6 for k in range(len(profile))]
     force = tuple(sum(f[i] * w for (f, _), w in zip(profile, weights)) / t_exit for i in range(3))
-    recoil = RecoilForce(duration_us, params.launcher.mount_frd_m, force_ned_n=force,  # type: ignore[arg-type]
+    recoil = RecoilForce(duration_us, params.launcher.mount_frd_m, force_ned_n=force,  # type: ignore[arg-type]  # a 3-vector built by a generator: mypy sees tuple[float, ...]
                          profile=profile, profile_step_us=dt_us)
     empty = QuadModel.create(params, rocket_loaded=False)
     quad = VehicleState(b.quad_pos_ned_m, b.quad_vel_ned_mps, state.q_wxyz, state.omega_frd_radps,
@@ -154,6 +154,6 @@ def separate(state: VehicleState, rocket_speed_mps: float | None, settings: Laun
     rocket = RocketState(b.rocket_pos_ned_m, b.rocket_vel_ned_mps)
     impulse = math.sqrt(sum((f * t_exit) ** 2 for f in force))
     dv = tuple(f * t_exit / empty.mass.mass_kg for f in force)
-    return Separation(settings, quad, rocket, recoil, 0, None, dv, impulse, thrust_j,  # type: ignore[arg-type]
+    return Separation(settings, quad, rocket, recoil, 0, None, dv, impulse, thrust_j,  # type: ignore[arg-type]  # 3-vectors built by generators: mypy sees tuple[float, ...]
                       math.sqrt(sum(x * x for x in dv)), tube_exit_us=duration_us, tube_exit_speed_mps=v_exit,
                       tube_peak_thrust_n=peak)
