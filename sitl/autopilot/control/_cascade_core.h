@@ -114,10 +114,11 @@ static void quat_from_axes(const double *xb, const double *yb, const double *zb,
 }
 
 /* attitude.py: attitude_from_accel; writes q_des and the specific force f. */
-static void attitude_from_accel(const double *a, double yaw, double g, double angle_max, double *q, double *f)
+static void attitude_from_accel(const double *a, double yaw, double g, double angle_max, double min_up_g,
+                                double *q, double *f)
 {
     double fx = a[0], fy = a[1], fz = a[2] - g;
-    fz = dmin(fz, -0.1 * g);
+    fz = dmin(fz, -min_up_g * g);  /* attitude.py's MIN_UP_FORCE_G, passed in the gains (g[17]) */
     double h = sqrt(fx * fx + fy * fy);
     double h_max = -fz * tan(angle_max);
     if (h > h_max) {
@@ -220,7 +221,7 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
         q_des[1] = sr * cp * cy - cr * spp * sy;
         q_des[2] = cr * spp * cy + sr * cp * sy;
         q_des[3] = cr * cp * sy - sr * spp * cy;
-        double tilt_cos = dmax(cos(roll) * cos(pitch), 0.5);
+        double tilt_cos = dmax(cos(roll) * cos(pitch), g[16]);  /* cascade.py's MIN_TILT_COS */
         if ((int)t[1] == V_THRUST) {
             collective = t[10] * (mass * grav) / tilt_cos;
         } else {
@@ -231,7 +232,7 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
     } else {
         double acc[3], f[3];
         position_update(t, x, g, pid, dt, frozen, frozen, acc);
-        attitude_from_accel(acc, t[11], grav, angle_max, q_des, f);
+        attitude_from_accel(acc, t[11], grav, angle_max, g[17], q_des, f);
         double w = x[6], qx = x[7], qy = x[8], qz = x[9];
         double zb0 = 2 * (qx * qz + w * qy), zb1 = 2 * (qy * qz - w * qx), zb2 = 1 - 2 * (qx * qx + qy * qy);
         collective = dmax(0.0, -mass * (f[0] * zb0 + f[1] * zb1 + f[2] * zb2));

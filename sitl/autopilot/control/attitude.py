@@ -72,6 +72,10 @@ def _quat_from_axes(xb: Vec3, yb: Vec3, zb: Vec3) -> Quat:
     return ((m10 - m01) / s, (m02 + m20) / s, (m12 + m21) / s, 0.25 * s)
 
 
+#: The thrust never points down: the asked-for specific force keeps at least this fraction of g upward.
+MIN_UP_FORCE_G = 0.1
+
+
 def attitude_from_accel(accel_ned: Vec3, yaw_rad: float, g: float, angle_max_rad: float) -> tuple[Quat, Vec3]:
     """Desired attitude and specific-force vector for an NED acceleration and heading.
 
@@ -79,7 +83,7 @@ def attitude_from_accel(accel_ned: Vec3, yaw_rad: float, g: float, angle_max_rad
     vertical is limited to ``angle_max_rad`` by shrinking the horizontal part.
     """
     fx, fy, fz = accel_ned[0], accel_ned[1], accel_ned[2] - g
-    fz = min(fz, -0.1 * g)  # never ask for thrust pointing down
+    fz = min(fz, -MIN_UP_FORCE_G * g)  # never ask for thrust pointing down
     h = math.sqrt(fx * fx + fy * fy)  # as _cascade_core.h: math.hypot and libm's hypot differ in the last bit
     h_max = -fz * math.tan(angle_max_rad)
     if h > h_max:

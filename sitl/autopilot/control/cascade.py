@@ -18,6 +18,7 @@ from typing import Sequence
 
 from sitl.autopilot.control import engine
 from sitl.autopilot.control.attitude import (
+    MIN_UP_FORCE_G,
     AttitudeController,
     attitude_from_accel,
     collective_thrust,
@@ -67,9 +68,13 @@ class ControlCascade:
     def _pack_gains(self) -> tuple[float, ...]:
         """The controllers' gains and limits in the C engine's layout (see :mod:`.engine`)."""
         pc, ac = self.position, self.attitude
+        # The C tick takes one D-filter cut-off for the three rate PIDs and one for the three
+        # velocity PIDs: say so here rather than let a different one go unseen.
+        if len({p.d_filter_hz for p in ac.rate_pid}) != 1 or len({p.d_filter_hz for p in pc.vel_pid}) != 1:
+            raise ValueError("the compiled cascade needs one D-filter cut-off per PID group (rate, velocity)")
         g = [pc.pos_xy_p, pc.pos_z_p, pc.accel_xy_mps2, pc.accel_z_mps2, pc.speed_h_mps, pc.speed_up_mps,
              pc.speed_dn_mps, ac.angle_max_rad, *ac.ang_p, *ac.rate_max_radps, ac.rate_pid[0].d_filter_hz,
-             pc.vel_pid[0].d_filter_hz, 0.0, 0.0]
+             pc.vel_pid[0].d_filter_hz, MIN_TILT_COS, MIN_UP_FORCE_G]
         for pid in (*pc.vel_pid, *ac.rate_pid):
             g += [pid.kp, pid.ki, pid.kd, pid.i_max]
         assert len(g) == engine.N_GAINS

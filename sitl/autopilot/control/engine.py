@@ -16,7 +16,7 @@ The C function takes flat tuples; their layouts (indices)::
     state (13)   position 0..2, velocity 3..5, quaternion 6..9, body rates 10..12
     gains (42)   0 PSC_POSXY_P  1 PSC_POSZ_P  2 accel xy  3 accel z  4 speed h  5 up  6 down
                  7 ANGLE_MAX (rad)  8..10 ATC_ANG_*_P  11..13 rate limits (rad/s)  14 rate D filter (Hz)
-                 15 velocity D filter (Hz)
+                 15 velocity D filter (Hz)  16 MIN_TILT_COS (cascade.py)  17 MIN_UP_FORCE_G (attitude.py)
                  18.. six PIDs (kp, ki, kd, i_max): velocity N, E, D, then rate roll, pitch, yaw
     pid (24)     six PIDs (integral, last error, has a last error, D filter state)
     model (31)   0 mass  1 g  2..10 inertia (rows)  11 rotor max thrust  12..27 inverse allocation (rows)
