@@ -24,7 +24,7 @@ def frictionless_vehicle():
     """The default vehicle with its airframe and rotor drag off: the rigid body alone."""
     from dataclasses import replace
 
-    from sitl.physics.params import AeroParams
+    from sitl.physics.vehicle_params import AeroParams
     return replace(load_vehicle("default").vehicle, aero=AeroParams())
 
 

@@ -263,7 +263,7 @@ def bench_dispersion(runs_per_point: int = 100, repeats: int = 2) -> dict[str, f
     from pathlib import Path
 
     from sitl.config import load_vehicle
-    from sitl.study.engine import run_study
+    from sitl.study.dask_runner import run_study
     from sitl.study.spec import load_study
     from sitl.study.store import ResultStore
 

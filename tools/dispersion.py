@@ -49,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
     from sitl.config import load_vehicle
     from sitl.config.loader import resolve_vehicle_path
     from sitl.errors import ConfigError
-    from sitl.study.engine import MixedEngines, run_study, summarize
+    from sitl.study.dask_runner import MixedEngines, run_study, summarize
     from sitl.study.spec import StudyError, load_study
     from sitl.study.store import ResultStore, StoreError
 

@@ -29,7 +29,7 @@ import sys
 import time
 
 from sitl.autopilot.autopilot import Autopilot
-from sitl.autopilot.launch import tilt_deg
+from sitl.autopilot.launch_sequence import tilt_deg
 from sitl.autopilot.modes import ModeId
 from sitl.config import load_vehicle
 from sitl.physics.battery import BatteryState

@@ -14,7 +14,7 @@ import json
 import sys
 import time
 
-from sitl import thesis
+from sitl import thesis_equations as thesis
 from sitl.analysis.link_study import on_truth
 from sitl.analysis.sweep import QUANTITIES, run_sweep
 from sitl.mavlink.client import ClientError, add_link_arguments, vehicle_session

@@ -17,7 +17,7 @@ import json
 import sys
 from pathlib import Path
 
-from sitl import thesis
+from sitl import thesis_equations as thesis
 from sitl.analysis.reproduction import (
     TABLE7_ERRATUM_T_S,
     iteration_table,

@@ -19,7 +19,7 @@ import statistics
 import sys
 from pathlib import Path
 
-from sitl.autopilot.launch import tilt_deg
+from sitl.autopilot.launch_sequence import tilt_deg
 from sitl.config import load_vehicle
 from sitl.runtime.simulation import Simulation
 

@@ -2,7 +2,7 @@
 
 Table 4 and 8 are the study's bisection (rule ``thesis``) on Eq. 64 and 65;
 Tables 5, 6, 7 and 9 are the constant-acceleration closed forms that match them
-(see :mod:`sitl.thesis`).  The printed values come from a JSON transcription of
+(see :mod:`sitl.thesis_equations`).  The printed values come from a JSON transcription of
 the thesis (``tests/data/thesis_tables.json``).
 """
 
@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from sitl import thesis
+from sitl import thesis_equations as thesis
 from sitl.analysis.bisection import BisectionResult, bisect
 
 #: Tolerances the reproduction is held to (the tables' rounding; the "reproduced" column of docs/thesis.md).

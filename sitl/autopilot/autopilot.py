@@ -30,7 +30,7 @@ from sitl.autopilot import (
     failsafe,
     fence,
     landing,
-    launch,
+    launch_sequence as launch,
     modes,
     rc_input,
     return_home,
@@ -40,7 +40,7 @@ from sitl.autopilot.context import FlightContext, LaunchRequest, PilotInput, Req
 from sitl.autopilot.control import attitude as attitude_mod
 from sitl.autopilot.control import position as position_mod
 from sitl.autopilot.control.cascade import ControlCascade
-from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.control_model import ControlModel
 from sitl.autopilot.control.offboard import Offboard, OffboardCommand, OutputResidual
 from sitl.autopilot.control.position import NavTarget
 from sitl.autopilot.estimator import Estimator
@@ -48,7 +48,7 @@ from sitl.autopilot.events import EventQueue, Severity
 from sitl.autopilot.failsafe import FailsafeAction, Failsafes
 from sitl.autopilot.fence import Breach, Fence
 from sitl.autopilot.land_detector import Change, LandDetector
-from sitl.autopilot.launch import LaunchPhase, LaunchSequencer, tilt_deg
+from sitl.autopilot.launch_sequence import LaunchPhase, LaunchSequencer, tilt_deg
 from sitl.autopilot.mission import executor as mission_executor
 from sitl.autopilot.mission.executor import MissionExecutor
 from sitl.autopilot.modes import MODE_CLASSES, FlightMode, ModeId
@@ -59,9 +59,9 @@ from sitl.core.frames import Vec3, euler_from_quat
 from sitl.core.geo import GeoPoint, LocalFrame
 from sitl.core.params import INT8, INT32, ParamDef, ParamStore
 from sitl.physics.battery import BatteryState
-from sitl.physics.launch import Refusal
+from sitl.physics.launch_physics import Refusal
 from sitl.physics.model import VehicleState
-from sitl.physics.params import VehicleParams
+from sitl.physics.vehicle_params import VehicleParams
 from sitl.physics.sensors import Readings
 
 PARAMS = (

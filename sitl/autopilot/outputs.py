@@ -25,7 +25,7 @@ PWM_MIN, PWM_MAX = 1000, 2000
 SERVO_MIN_US, SERVO_MAX_US = 800, 2200
 NEUTRAL_US = 1500
 #: ArduCopter's quad X motor n (SERVOn, 1-based) is our rotor ARDUCOPTER_TO_ROTOR[n-1]
-#: (ours: 0 front right, 1 front left, 2 rear left, 3 rear right; see sitl.physics.params.FrameParams).
+#: (ours: 0 front right, 1 front left, 2 rear left, 3 rear right; see sitl.physics.vehicle_params.FrameParams).
 ARDUCOPTER_TO_ROTOR = (0, 2, 1, 3)
 #: The longest motor test ArduCopter allows (s).
 MOTOR_TEST_MAX_S = 600.0

@@ -20,7 +20,7 @@ from sitl.config.schema import VEHICLE_SCHEMA, deep_merge, validate
 from sitl.errors import ConfigError
 from sitl.physics.battery import BatteryParams
 from sitl.physics.motor import MotorError, load_eng, synthetic
-from sitl.physics.params import (
+from sitl.physics.vehicle_params import (
     AeroParams,
     FrameParams,
     LauncherParams,

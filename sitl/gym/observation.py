@@ -26,7 +26,7 @@ import math
 
 import numpy as np
 
-from sitl.autopilot.launch import LaunchPhase
+from sitl.autopilot.launch_sequence import LaunchPhase
 from sitl.physics.model import VehicleState
 
 FIELDS: tuple[tuple[str, int, str], ...] = (

@@ -26,7 +26,7 @@ from pymavlink import mavutil  # noqa: E402 - MAVLINK20 must be set before pymav
 
 from sitl.autopilot.mission.items import MissionItem  # noqa: E402 - after pymavlink, for the same reason
 from sitl.mavlink.dialect import MAV  # noqa: E402 - after pymavlink, for the same reason
-from sitl.mavlink.items import item_to_message, items_to_messages  # noqa: E402 - after pymavlink, for the same reason
+from sitl.mavlink.mission_messages import item_to_message, items_to_messages  # noqa: E402 - after pymavlink, for the same reason
 
 #: Our client identity: not 255/190 (MAVSDK ignores that pair) and not 245.
 CLIENT_SYSID = 250

@@ -35,12 +35,12 @@ from sitl.autopilot.events import (
     StatusText,
 )
 from sitl.mavlink.dialect import MAV, MAV_CMD_RESET
-from sitl.mavlink.encoders.rocket import rocket_heartbeat, rocket_position
+from sitl.mavlink.encoders.rocket_messages import rocket_heartbeat, rocket_position
 from sitl.mavlink.encoders.system import energy_messages
 from sitl.mavlink.link import Link
-from sitl.mavlink.services.base import statustext
+from sitl.mavlink.services.service import statustext
 from sitl.mavlink.services.command import RESET_SCENARIOS
-from sitl.mavlink.services.events import launch_report_messages
+from sitl.mavlink.services.event_messages import launch_report_messages
 from sitl.runtime.simulation import Simulation
 
 HEARTBEAT_US = 1_000_000

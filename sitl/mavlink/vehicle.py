@@ -27,7 +27,7 @@ from sitl.autopilot.events import Severity
 from sitl.mavlink.dialect import ROCKET_SYSID_OFFSET
 
 from sitl.mavlink.link import Link
-from sitl.mavlink.services.base import (
+from sitl.mavlink.services.service import (
     ALL,
     REPLY,
     Context,
@@ -37,14 +37,14 @@ from sitl.mavlink.services.base import (
     statustext,
 )
 from sitl.mavlink.services.command import CommandService
-from sitl.mavlink.services.events import EventService
+from sitl.mavlink.services.event_messages import EventService
 from sitl.mavlink.services.ftp import FtpService, VirtualFiles
-from sitl.mavlink.services.guided import GuidedService
+from sitl.mavlink.services.setpoints import GuidedService
 from sitl.mavlink.services.heartbeat import HeartbeatService
 from sitl.mavlink.services.misc import MiscService
 from sitl.mavlink.services.mission import MissionService
 from sitl.mavlink.services.param import ParamService
-from sitl.mavlink.services.rocket import RocketService
+from sitl.mavlink.services.rocket_system import RocketService
 from sitl.mavlink.services.telemetry import TelemetryService
 from sitl.runtime.ports import VehiclePorts
 

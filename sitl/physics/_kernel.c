@@ -173,7 +173,7 @@ static PyObject *rocket_coast(PyObject *self, PyObject *args)
 static PyMethodDef methods[] = {
     {"rk4_step", rk4_step, METH_VARARGS, "One physics step (see sitl.physics.kernel.rk4_step)."},
     {"rk4_steps", rk4_steps, METH_VARARGS, "Up to n physics steps (see sitl.physics.kernel.rk4_steps)."},
-    {"rocket_coast", rocket_coast, METH_VARARGS, "The rocket's ballistic flight (see sitl.physics.rocket.py_coast)."},
+    {"rocket_coast", rocket_coast, METH_VARARGS, "The rocket's ballistic flight (see sitl.physics.rocket_ballistic.py_coast)."},
     {"specific_force", specific_force, METH_VARARGS,
      "What an accelerometer reads (see sitl.physics.kernel.specific_force)."},
     {NULL, NULL, 0, NULL},

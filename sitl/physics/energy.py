@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from sitl.core.frames import Vec3
-from sitl.physics.params import Matrix3
+from sitl.physics.vehicle_params import Matrix3
 
 
 @dataclass(frozen=True, slots=True)

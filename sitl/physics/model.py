@@ -26,7 +26,7 @@ from typing import NamedTuple, Sequence
 
 from sitl.core.frames import Quat, Vec3, euler_from_quat, quat_from_euler
 from sitl.physics import kernel
-from sitl.physics.params import MassProperties, VehicleParams
+from sitl.physics.vehicle_params import MassProperties, VehicleParams
 from sitl.physics.rigid_body import BodyConstants
 from sitl.physics.rotors import Rotor4, RotorSet, motor_lag
 

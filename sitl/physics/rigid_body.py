@@ -26,7 +26,7 @@ import math
 from dataclasses import dataclass
 
 from sitl.core.frames import Vec3
-from sitl.physics.params import AeroParams, Matrix3
+from sitl.physics.vehicle_params import AeroParams, Matrix3
 
 State13 = tuple[float, ...]
 

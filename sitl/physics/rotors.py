@@ -24,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from sitl.core.frames import Vec3
-from sitl.physics.params import FrameParams, RotorParams
+from sitl.physics.vehicle_params import FrameParams, RotorParams
 
 Rotor4 = tuple[float, float, float, float]
 

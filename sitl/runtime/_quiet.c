@@ -72,7 +72,7 @@ static double tilt_deg(const double *q)
     return acos(pymax(-1.0, pymin(1.0, c))) * RAD_TO_DEG;
 }
 
-/* sitl/autopilot/launch.py: within_recovery (rc: radius, altitude, speed, tilt). */
+/* sitl/autopilot/launch_sequence.py: within_recovery (rc: radius, altitude, speed, tilt). */
 static int within_recovery(const double *pos, const double *vel, const double *q, const double *point,
                            double tilt0, const double *rc)
 {

@@ -5,7 +5,7 @@
 recovery time and the rocket's impact point.  It is bookkeeping over states the
 simulation already has; it changes nothing.
 
-Recovery uses the autopilot's criterion (:mod:`sitl.autopilot.launch`): back
+Recovery uses the autopilot's criterion (:mod:`sitl.autopilot.launch_sequence`): back
 within 1 m horizontally and 0.5 m vertically of the pre-launch point, slower
 than 0.5 m/s and tilted less than 5°, for 1 s without a break.  The recovery
 time runs from the launch to the start of that second.
@@ -17,12 +17,12 @@ import math
 from dataclasses import asdict, dataclass, field
 from typing import Any
 
-from sitl.autopilot import launch as launch_rules
-from sitl.autopilot.launch import RECOVERY_HOLD_S, tilt_deg, within_recovery
+from sitl.autopilot import launch_sequence as launch_rules
+from sitl.autopilot.launch_sequence import RECOVERY_HOLD_S, tilt_deg, within_recovery
 from sitl.core.frames import Vec3, euler_from_quat, ned_to_body
-from sitl.physics.launch import Separation
+from sitl.physics.launch_physics import Separation
 from sitl.physics.model import VehicleState
-from sitl.physics.rocket import RocketState
+from sitl.physics.rocket_ballistic import RocketState
 from sitl.runtime.touchdown import Touchdown
 
 #: stop watching this long after the launch if nothing else ended the report

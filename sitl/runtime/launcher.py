@@ -4,7 +4,7 @@ The vehicle file gives the launcher's settings; they are also parameters
 (``LNCH_RECOIL``, ``LNCH_RECOIL_FRAC``, ``LNCH_PULSE``, ``LNCH_WINDOW``), so a
 ground station can change them between launches, and their defaults are the
 vehicle file's values.  A launch command's param2-5 override them for one
-launch (see :func:`sitl.autopilot.launch.launch_overrides`).
+launch (see :func:`sitl.autopilot.launch_sequence.launch_overrides`).
 
 The launcher is also wired as a real one would be: to a servo output
 (``LNCH_SERVO_CH``, default SERVO9; DO_SET_SERVO from a ground station or a
@@ -20,8 +20,8 @@ from typing import Sequence
 
 from sitl.core.params import INT8, INT16, ParamDef, ParamStore
 from sitl.physics import recoil
-from sitl.physics.launch import LaunchSettings, Refusal, resolve_settings
-from sitl.physics.params import LauncherParams
+from sitl.physics.launch_physics import LaunchSettings, Refusal, resolve_settings
+from sitl.physics.vehicle_params import LauncherParams
 
 
 def launcher_params(launcher: LauncherParams) -> tuple[ParamDef, ...]:

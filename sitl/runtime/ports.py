@@ -31,7 +31,7 @@ from sitl.core.params import ParamRegistry
 from sitl.physics.battery import BatteryParams, BatteryState
 from sitl.physics.energy import Energy
 from sitl.physics.model import VehicleState
-from sitl.physics.rocket import RocketState
+from sitl.physics.rocket_ballistic import RocketState
 from sitl.physics.sensors import BaroReading, GpsReading, Readings
 
 if TYPE_CHECKING:

@@ -43,7 +43,7 @@ The C call's layouts (µs are integers, -1 is None; the rest floats)::
     launch (10)    recovering, point (3), tilt before, recovery radius, altitude, speed, tilt, hold
     guided (18)    on a path, hold point (3), heading, path start (3), direction (3), length,
                    top speed, acceleration, end (3), leash
-    cascade        gains (42), pid (24), model (28): engine.py's; (saturated, collective, spin min)
+    cascade        gains (42), pid (24), model (28): compiled_cascade.py's; (saturated, collective, spin min)
     monitor (15)   0 none / 1 tracking / 2 the rocket only, t0, pitch before, launch point N, E,
                    tilt before, launch altitude, recovery radius, altitude, speed, tilt, hold,
                    the observation limit, launch point D, period µs; and its state (6): largest
@@ -64,8 +64,8 @@ from __future__ import annotations
 from typing import Any, Protocol
 
 from sitl.autopilot import estimator as estimator_mod
-from sitl.autopilot import land_detector, launch
-from sitl.autopilot.launch import LaunchPhase
+from sitl.autopilot import land_detector, launch_sequence as launch
+from sitl.autopilot.launch_sequence import LaunchPhase
 from sitl.autopilot.autopilot import Autopilot
 from sitl.autopilot.modes import ModeId
 from sitl.autopilot.modes.guided import Guided
@@ -74,8 +74,8 @@ from sitl.core.engines import wants_compiled
 from sitl.physics import battery
 from sitl.physics.battery import BatteryState
 from sitl.physics.model import QuadModel, VehicleState
-from sitl.physics.params import VehicleParams
-from sitl.physics.rocket import RocketState
+from sitl.physics.vehicle_params import VehicleParams
+from sitl.physics.rocket_ballistic import RocketState
 from sitl.physics.sensors import MAG_NED_GAUSS, BaroReading, ImuReading, Readings
 from sitl.runtime import launch_report
 from sitl.runtime.launch_report import LaunchMonitor

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from sitl.autopilot.modes import ModeId
 from sitl.core.frames import quat_from_euler
 from sitl.physics.model import QuadModel, VehicleState
-from sitl.physics.params import VehicleParams
+from sitl.physics.vehicle_params import VehicleParams
 
 SCENARIOS = ("ground", "hover50")
 HOVER_ALT_M = 50.0

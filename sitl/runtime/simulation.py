@@ -37,7 +37,7 @@ from sitl.core.params import ParamRegistry, ParamStore
 from sitl.physics import atmosphere, kernel
 from sitl.physics.battery import BatteryState, battery_update, rotor_shaft_power_w
 from sitl.physics.energy import Energy, mechanical_energy
-from sitl.physics.launch import (
+from sitl.physics.launch_physics import (
     LaunchSettings,
     RecoilForce,
     Refusal,
@@ -54,9 +54,9 @@ from sitl.physics.model import (
     step,
     steps_in_flight,
 )
-from sitl.physics.params import VehicleParams
+from sitl.physics.vehicle_params import VehicleParams
 from sitl.physics.recoil import tube as tube_model
-from sitl.physics.rocket import RocketState, coast, rocket_step
+from sitl.physics.rocket_ballistic import RocketState, coast, rocket_step
 from sitl.physics.rocket_flight import RocketBody, free_step
 from sitl.runtime import quiet, sensor_suite
 from sitl.runtime.launch_report import (

@@ -31,8 +31,8 @@ from sitl.core.frames import Vec3
 from sitl.core.params import INT8, INT32, ParamDef, ParamStore
 from sitl.physics import wind as wind_model
 from sitl.physics.model import ExternalWrench
-from sitl.physics.params import VehicleParams
-from sitl.physics.rocket import wind_at
+from sitl.physics.vehicle_params import VehicleParams
+from sitl.physics.rocket_ballistic import wind_at
 
 #: Turbulence is advanced this often (its correlation times are seconds).
 TURBULENCE_PERIOD_US = 10_000
@@ -192,7 +192,7 @@ class World:
         return self._next_wind_us
 
     def wind_profile(self) -> tuple[Vec3, Vec3, int, float, float]:
-        """The steady wind over height (see :data:`sitl.physics.rocket.WindProfile`)."""
+        """The steady wind over height (see :data:`sitl.physics.rocket_ballistic.WindProfile`)."""
         kind, ref_alt_m, coef = self._profile
         return self.vehicle.aero.wind_ned_mps, self._steady, kind, ref_alt_m, coef
 

@@ -56,7 +56,7 @@ def test_same_rows_with_one_or_two_workers_and_a_summary(tmp_path):
     s = json.loads(r2.stdout.strip().splitlines()[-1])
     assert s["workers"] == 2 and s["completed"] == 12 and len(s["points"]) == 2
     # Which engines ran it, the same on every worker (a mixed cluster is refused), as in this process.
-    from sitl.runtime.engines import engine_report
+    from sitl.runtime.engine_report import engine_report
     assert s["engines"] == engine_report()
     for p, fixed in zip(s["points"], (50, 90)):
         assert p["fixed"] == {"launch.velocity_mps": fixed} and p["completed"] == 6

@@ -6,7 +6,7 @@ import re
 import time
 
 import pytest
-from conftest import MISSIONS
+from helpers.paths import MISSIONS
 from helpers.mavproxy import MavProxy
 
 from sitl.config import load_vehicle

@@ -6,7 +6,7 @@ import math
 import time
 
 import pytest
-from conftest import MISSIONS
+from helpers.paths import MISSIONS
 
 from sitl.autopilot.mission.files import load_mission_file
 from sitl.mavlink.client import mission_items_to_messages

@@ -7,7 +7,7 @@ import subprocess
 import sys
 
 import pytest
-from conftest import MISSIONS, ROOT
+from helpers.paths import MISSIONS, ROOT
 from helpers.mavproxy import MavProxy
 
 from sitl.analysis.reproduction import load_printed

@@ -64,7 +64,7 @@ def test_wall_clock_is_read_in_one_module():
     allowed = {Path("runtime/clock.py"), Path("mavlink/client.py"), Path("analysis/link_study.py"),
                Path("analysis/mission_runner.py"), Path("analysis/telemetry_logger.py"),
                Path("analysis/sweep.py"), Path("analysis/soak.py"),
-               Path("study/engine.py"),  # a study times itself for its runs_per_s
+               Path("study/dask_runner.py"),  # a study times itself for its runs_per_s
                # the scripted flight against a real ArduCopter, and starting its processes
                Path("analysis/guided_launch.py"), Path("backends/arducopter.py"),
                Path("analysis/arducopter_speed.py"),
@@ -183,3 +183,14 @@ def test_no_private_attribute_is_read_or_written_across_classes():
                 continue
             found.append(f"{rel}:{node.lineno}: {ast.unparse(node)}")
     assert not found, "private attributes used across classes:\n" + "\n".join(found)
+
+
+def test_no_two_modules_share_a_file_name():
+    # A file name says what it holds without its folder, where a reader meets it out of context
+    # (a traceback, a search result, an editor tab).
+    by_name: dict[str, list[str]] = {}
+    for f in PKG.rglob("*.py"):
+        if f.name != "__init__.py":
+            by_name.setdefault(f.name, []).append(str(f.relative_to(PKG)))
+    repeated = {n: p for n, p in by_name.items() if len(p) > 1}
+    assert not repeated, repeated

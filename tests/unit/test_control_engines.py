@@ -10,9 +10,9 @@ import pytest
 
 from sitl.core.engines import wants_compiled
 from sitl.autopilot.autopilot import ALL_PARAMS
-from sitl.autopilot.control import engine
+from sitl.autopilot.control import compiled_cascade as engine
 from sitl.autopilot.control.cascade import ControlCascade
-from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.control_model import ControlModel
 from sitl.autopilot.control.position import ANGLE, POS, RATE, THRUST, VEL, NavTarget
 from sitl.core.frames import quat_from_euler
 from sitl.core.params import ParamStore

@@ -35,8 +35,8 @@ def test_an_unknown_path_is_an_error():
 
 
 def test_a_study_records_its_engines_and_refuses_mixed_workers():
-    from sitl.runtime.engines import engine_report
-    from sitl.study.engine import MixedEngines, check_engines
+    from sitl.runtime.engine_report import engine_report
+    from sitl.study.dask_runner import MixedEngines, check_engines
 
     here = engine_report()
     assert set(here) == {"kernel", "control", "estimator", "quiet", "build", "python", "machine"}

@@ -15,7 +15,7 @@ from sitl.physics import kernel
 from sitl.physics.integrators import renormalize_quaternion
 from sitl.physics.integrators import rk4_step as generic_rk4
 from sitl.physics.model import QuadModel
-from sitl.physics.params import AeroParams
+from sitl.physics.vehicle_params import AeroParams
 from sitl.physics.rigid_body import derivative
 from sitl.physics.rotors import motor_lag
 
@@ -135,7 +135,7 @@ def test_many_steps_in_one_call_are_the_single_steps(default_vehicle, engine):
 @pytest.mark.parametrize("drag_area_m2", [0.0, 0.004])
 def test_the_compiled_rocket_coast_is_the_step_by_step_flight(profile, drag_area_m2):
     """rocket_coast in C against py_coast (rocket_step after rocket_step): the same floats, to the impact."""
-    from sitl.physics import rocket
+    from sitl.physics import rocket_ballistic as rocket
 
     if rocket.coast is rocket.py_coast:
         pytest.skip("the compiled kernel is not built")

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from sitl.core.frames import body_to_ned, quat_from_euler
-from sitl.physics.launch import resolve_settings, separate
+from sitl.physics.launch_physics import resolve_settings, separate
 from sitl.physics.model import QuadModel, VehicleState
 from sitl.runtime.simulation import Simulation
 

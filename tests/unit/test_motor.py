@@ -169,7 +169,7 @@ def test_the_tube_conserves_vehicle_rocket_and_exhaust_momentum(plume):
 
     from sitl.config import load_vehicle
     from sitl.core.frames import body_to_ned
-    from sitl.physics.launch import LaunchSettings
+    from sitl.physics.launch_physics import LaunchSettings
     from sitl.physics.model import VehicleState
     from sitl.physics.recoil import tube
 
@@ -256,7 +256,7 @@ def test_the_rocket_sliding_forward_in_its_tube_turns_the_vehicle_more_as_it_goe
     # The guide carries the rocket's weight where the rocket is: from the mount to the muzzle, so
     # the weight's moment about the vehicle's centre of mass grows with the travel (s ≈ ½ a t²).
     from sitl.config import load_vehicle
-    from sitl.physics.launch import LaunchSettings
+    from sitl.physics.launch_physics import LaunchSettings
     from sitl.physics.model import VehicleState
     from sitl.physics.recoil import tube
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from sitl.autopilot.control.cascade import ControlCascade
-from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.control_model import ControlModel
 from sitl.autopilot.control.offboard import Offboard, OutputResidual, RateThrust
 from sitl.autopilot.autopilot import ALL_PARAMS
 from sitl.core.params import ParamStore
@@ -28,7 +28,7 @@ def test_residual_signs_follow_frd(parts):
     h = model.hover_throttle
     base = (h, h, h, h)
     ob = Offboard()
-    # Rotor order (sitl.physics.params.FrameParams): 0 front right, 1 front left, 2 rear left, 3 rear right.
+    # Rotor order (sitl.physics.vehicle_params.FrameParams): 0 front right, 1 front left, 2 rear left, 3 rear right.
     roll = ob.throttles(OutputResidual((0.1, 0.0, 0.0), 0.0), cascade, base, (0.0, 0.0, 0.0), model, 0.0025)
     assert roll[1] > h and roll[2] > h and roll[0] < h and roll[3] < h  # right wing down: the left rotors push
     pitch = ob.throttles(OutputResidual((0.0, 0.1, 0.0), 0.0), cascade, base, (0.0, 0.0, 0.0), model, 0.0025)

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from sitl.autopilot.launch import launch_overrides
+from sitl.autopilot.launch_sequence import launch_overrides
 from sitl.config.schema import VEHICLE_SCHEMA
 from sitl.core.params import ParamDef, ParamRegistry, ParamStore
 from sitl.errors import ParamError

@@ -10,7 +10,7 @@ import pytest
 from sitl.core.frames import body_to_ned, quat_from_euler
 from sitl.physics.integrators import renormalize_quaternion, rk4_step
 from sitl.physics.model import QuadModel, StepStatus, VehicleState, step
-from sitl.physics.params import AeroParams
+from sitl.physics.vehicle_params import AeroParams
 from sitl.physics.rigid_body import BodyConstants, derivative
 from sitl.runtime.simulation import Simulation, SimulationStatus
 
@@ -155,7 +155,7 @@ def test_nan_throttle_is_treated_as_zero(default_vehicle):
 def test_quadratic_drag_gives_terminal_velocity_and_wind_carries_the_vehicle(default_vehicle):
     from dataclasses import replace
 
-    from sitl.physics.params import AeroParams
+    from sitl.physics.vehicle_params import AeroParams
     c = 0.5  # N/(m/s)², on the body z axis
     v = replace(default_vehicle, aero=AeroParams(quadratic_drag_frd_n_per_mps2=(0.0, 0.0, c)))
     sim = Simulation(v, autopilot=False, initial_state=VehicleState(pos_ned_m=(0.0, 0.0, -2000.0)))

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import pytest
 
-from sitl import thesis
+from sitl import thesis_equations as thesis
 from sitl.analysis.bisection import bisect
 from sitl.analysis.reproduction import (
     TABLE7_ERRATUM_T_S,

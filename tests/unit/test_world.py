@@ -342,7 +342,7 @@ def test_a_shove_and_a_twist_push_the_vehicle(default_vehicle):
 
 
 def test_the_rocket_drifts_with_the_wind_only_through_its_drag():
-    from sitl.physics.rocket import RocketState, rocket_step
+    from sitl.physics.rocket_ballistic import RocketState, rocket_step
 
     def fly(drag_area, wind):
         r = RocketState((0.0, 0.0, -50.0), (60.0, 0.0, 0.0))

@@ -6,7 +6,7 @@
  * tests/unit/test_control_engines.py flies both side by side and checks they agree.
  *
  * step(target: 16, state: 13, gains: 42, pid: 24, model: 28, dt, frozen, spin_min) -> 34-tuple
- * (the layouts are those of sitl/autopilot/control/engine.py).
+ * (the layouts are those of sitl/autopilot/control/compiled_cascade.py).
  *
  * Built as an optional extension (pyproject.toml): without a C compiler the package installs
  * and runs the Python cascade.
@@ -47,7 +47,7 @@ static PyObject *step(PyObject *self, PyObject *args)
 }
 
 static PyMethodDef methods[] = {
-    {"step", step, METH_VARARGS, "One control tick (see sitl.autopilot.control.engine)."},
+    {"step", step, METH_VARARGS, "One control tick (see sitl.autopilot.control.compiled_cascade)."},
     {NULL, NULL, 0, NULL},
 };
 

@@ -1,6 +1,6 @@
 /*
  * The control cascade's tick in C without Python (a translation of sitl/autopilot/control/, the
- * reference; the layouts are those of sitl/autopilot/control/engine.py).  Included by _cascade.c
+ * reference; the layouts are those of sitl/autopilot/control/compiled_cascade.py).  Included by _cascade.c
  * and sitl/runtime/_quiet.c.
  */
 #ifndef SITL_CASCADE_CORE_H

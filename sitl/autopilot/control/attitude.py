@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 
-from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.control_model import ControlModel
 from sitl.autopilot.control.pid import PID
 from sitl.core.frames import Quat, Vec3, quat_conjugate, quat_multiply
 from sitl.core.params import INT16, ParamDef, ParamStore

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from typing import Sequence
 
-from sitl.autopilot.control import engine
+from sitl.autopilot.control import compiled_cascade as engine
 from sitl.autopilot.control.attitude import (
     MIN_UP_FORCE_G,
     AttitudeController,
@@ -24,7 +24,7 @@ from sitl.autopilot.control.attitude import (
     collective_thrust,
     mix,
 )
-from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.control_model import ControlModel
 from sitl.autopilot.control.position import ANGLE, THRUST, NavTarget, PositionController
 from sitl.core.frames import Quat, Vec3, quat_from_euler
 from sitl.core.params import ParamStore

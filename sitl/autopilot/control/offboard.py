@@ -22,7 +22,7 @@ import numpy as np
 
 from sitl.autopilot.control.attitude import mix
 from sitl.autopilot.control.cascade import ControlCascade
-from sitl.autopilot.control.model import ControlModel
+from sitl.autopilot.control.control_model import ControlModel
 from sitl.core.frames import Vec3
 
 

@@ -21,7 +21,7 @@ from sitl.autopilot.events import (
     Severity,
 )
 from sitl.autopilot.landing import Lander
-from sitl.autopilot.launch import launch_overrides
+from sitl.autopilot.launch_sequence import launch_overrides
 from sitl.autopilot.mission.items import (
     NAV_COMMANDS,
     Cmd,

@@ -2,7 +2,7 @@
 
 Items use MAVLink's numbers for commands and frames (they are the vocabulary of
 every mission file); the link layer converts its messages into
-:class:`MissionItem` (:mod:`sitl.mavlink.items`).  Latitude and longitude are
+:class:`MissionItem` (:mod:`sitl.mavlink.mission_messages`).  Latitude and longitude are
 degrees, local coordinates metres.
 
 Seq 0 and home: ArduPilot-aware ground stations put home at seq 0 as a

@@ -1,16 +1,16 @@
 """Flight modes, one class per file, and the table that registers them.
 
-A new mode is a :class:`~sitl.autopilot.modes.base.FlightMode` subclass in a
+A new mode is a :class:`~sitl.autopilot.modes.flight_mode.FlightMode` subclass in a
 file of its own and one entry in :data:`MODE_CLASSES`.  Ground stations name
 modes by ArduCopter's numbers (:class:`ModeId`).
 """
 
 from __future__ import annotations
 
-from sitl.autopilot.modes import base, loiter
+from sitl.autopilot.modes import flight_mode as base, loiter
 from sitl.autopilot.modes.alt_hold import AltHold
 from sitl.autopilot.modes.auto import Auto
-from sitl.autopilot.modes.base import FlightMode, ModeId
+from sitl.autopilot.modes.flight_mode import FlightMode, ModeId
 from sitl.autopilot.modes.brake import Brake
 from sitl.autopilot.modes.guided import Guided
 from sitl.autopilot.modes.land import Land

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from sitl.autopilot.context import FlightContext
 from sitl.autopilot.control.position import ANGLE, POS, RATE, NavTarget
-from sitl.autopilot.modes.base import FlightMode, ModeId, pilot_climb_rate, pilot_yaw
+from sitl.autopilot.modes.flight_mode import FlightMode, ModeId, pilot_climb_rate, pilot_yaw
 
 
 class AltHold(FlightMode):

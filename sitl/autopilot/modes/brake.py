@@ -6,7 +6,7 @@ import math
 
 from sitl.autopilot.context import FlightContext
 from sitl.autopilot.control.position import POS, VEL, NavTarget
-from sitl.autopilot.modes.base import FlightMode, ModeId
+from sitl.autopilot.modes.flight_mode import FlightMode, ModeId
 from sitl.core.frames import Vec3
 
 #: Below this speed (m/s) the vehicle counts as stopped and holds its position.

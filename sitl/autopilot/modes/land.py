@@ -5,7 +5,7 @@ from __future__ import annotations
 from sitl.autopilot.context import FlightContext
 from sitl.autopilot.control.position import NavTarget
 from sitl.autopilot.landing import Lander
-from sitl.autopilot.modes.base import FlightMode, ModeId
+from sitl.autopilot.modes.flight_mode import FlightMode, ModeId
 from sitl.core.frames import Vec3
 
 

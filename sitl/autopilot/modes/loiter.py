@@ -6,7 +6,7 @@ import math
 
 from sitl.autopilot.context import FlightContext
 from sitl.autopilot.control.position import POS, NavTarget
-from sitl.autopilot.modes.base import FlightMode, ModeId, pilot_climb_rate, pilot_yaw
+from sitl.autopilot.modes.flight_mode import FlightMode, ModeId, pilot_climb_rate, pilot_yaw
 from sitl.core.frames import Vec3
 from sitl.core.params import ParamDef
 

@@ -12,8 +12,8 @@ from __future__ import annotations
 from typing import Any, Callable
 
 from sitl.mavlink.dialect import MAV as M
-from sitl.mavlink.encoders import sensors, state, status, system
-from sitl.mavlink.services.base import Context
+from sitl.mavlink.encoders import sensor_messages as sensors, state, status, system
+from sitl.mavlink.services.service import Context
 from sitl.mavlink.services.mission import mission_current_message
 
 ENERGY_ID = system.ENERGY_ID

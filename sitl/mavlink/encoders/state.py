@@ -16,7 +16,7 @@ from typing import Any
 from sitl.core.frames import euler_from_quat
 from sitl.mavlink.dialect import MAV as M
 from sitl.mavlink.encoders.fields import deg_e7, heading_cdeg, i16, i32, u16
-from sitl.mavlink.services.base import Context
+from sitl.mavlink.services.service import Context
 
 #: POSITION_TARGET_GLOBAL_INT's type_mask for "position only" (velocity, acceleration, yaw rate ignored).
 POSITION_ONLY_MASK = 0b0000_1101_1111_1000

@@ -14,7 +14,7 @@ from typing import Any
 
 from sitl.mavlink.dialect import MAV as M
 from sitl.mavlink.encoders.fields import UINT16_MAX, i16, i32, u16
-from sitl.mavlink.services.base import Context
+from sitl.mavlink.services.service import Context
 
 SENSORS = (M.MAV_SYS_STATUS_SENSOR_3D_GYRO | M.MAV_SYS_STATUS_SENSOR_3D_ACCEL | M.MAV_SYS_STATUS_SENSOR_3D_MAG
            | M.MAV_SYS_STATUS_SENSOR_ABSOLUTE_PRESSURE | M.MAV_SYS_STATUS_SENSOR_GPS

@@ -24,7 +24,7 @@ from sitl.autopilot.modes import MODE_CLASSES, ModeId
 from sitl.mavlink import extra_messages as X
 from sitl.mavlink.dialect import MAV as M
 from sitl.mavlink.encoders.fields import deg_e7, i32
-from sitl.mavlink.services.base import Context
+from sitl.mavlink.services.service import Context
 from sitl.physics.energy import Energy
 
 # ArduCopter 4.7's bits (measured), less those of what we do not do (compass calibration, flight

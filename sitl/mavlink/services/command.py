@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from sitl.autopilot.events import Severity
-from sitl.autopilot.launch import launch_overrides
+from sitl.autopilot.launch_sequence import launch_overrides
 from sitl.autopilot.modes import ModeId
 from sitl.autopilot.outcome import Outcome, Result
 from sitl.core.geo import GeoPoint
@@ -38,7 +38,7 @@ from sitl.core.wire import AMSL_FRAMES, RELATIVE_FRAMES, unset
 from sitl.mavlink.dialect import MAV, MAV_CMD_LAUNCH, MAV_CMD_RESET
 from sitl.mavlink.encoders.system import available_modes
 from sitl.mavlink.extra_messages import MSG_ID_AVAILABLE_MODES
-from sitl.mavlink.services.base import (
+from sitl.mavlink.services.service import (
     REPLY,
     Context,
     Inbound,

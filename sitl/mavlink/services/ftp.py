@@ -39,7 +39,7 @@ from urllib.parse import parse_qs
 from sitl.autopilot.mission.files import format_wpl
 from sitl.mavlink.dialect import MAV
 from sitl.mavlink.param_pack import pack
-from sitl.mavlink.services.base import REPLY, Context, Inbound, Out, Service
+from sitl.mavlink.services.service import REPLY, Context, Inbound, Out, Service
 
 PAYLOAD = 251
 HEADER = 12

@@ -14,7 +14,7 @@ from typing import Any
 
 from sitl.autopilot.modes import ModeId
 from sitl.mavlink.dialect import MAV, MAV_AUTOPILOT_ARDUPILOTMEGA, MAV_TYPE_QUADROTOR
-from sitl.mavlink.services.base import Context, Inbound, Out, Service
+from sitl.mavlink.services.service import Context, Inbound, Out, Service
 
 PERIOD_US = 1_000_000
 #: the modes in which ArduCopter sets MAV_MODE_FLAG_GUIDED_ENABLED (of those flown here)

@@ -8,7 +8,7 @@
 from __future__ import annotations
 
 from sitl.mavlink.dialect import MAV
-from sitl.mavlink.services.base import REPLY, Context, Inbound, Out, Service
+from sitl.mavlink.services.service import REPLY, Context, Inbound, Out, Service
 
 
 class MiscService(Service):

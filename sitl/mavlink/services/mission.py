@@ -28,8 +28,8 @@ from sitl.autopilot.events import Severity
 from sitl.autopilot.mission.items import MissionItem, is_home_slot
 from sitl.core.wire import AMSL_FRAMES, GLOBAL_FRAMES, KNOWN_FRAMES, Frame
 from sitl.mavlink.dialect import MAV
-from sitl.mavlink.items import item_from_message, item_to_message
-from sitl.mavlink.services.base import (
+from sitl.mavlink.mission_messages import item_from_message, item_to_message
+from sitl.mavlink.services.service import (
     REPLY,
     Context,
     Inbound,

@@ -18,7 +18,7 @@ from typing import Any
 from sitl.autopilot.events import Severity
 from sitl.errors import ParamError
 from sitl.mavlink.dialect import MAV
-from sitl.mavlink.services.base import (
+from sitl.mavlink.services.service import (
     ALL,
     REPLY,
     Context,

@@ -18,7 +18,7 @@ from typing import Any
 
 from sitl.mavlink.dialect import MAV
 from sitl.mavlink.encoders import ENCODERS, ENERGY_ID
-from sitl.mavlink.services.base import Context, Inbound, Out, Service
+from sitl.mavlink.services.service import Context, Inbound, Out, Service
 
 M = MAV
 

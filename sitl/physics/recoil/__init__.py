@@ -3,7 +3,7 @@
 Every place that needs the list of models (the vehicle file's schema, the
 launch command's param2 decoding, the tools' ``--model`` choices, the manual's
 table) reads :data:`MODELS`.  Adding a model is one new module with ``NAME``,
-``SUMMARY``, ``check`` and ``separate`` (see :mod:`sitl.physics.recoil.base`)
+``SUMMARY``, ``check`` and ``separate`` (see :mod:`sitl.physics.recoil.recoil_common`)
 and one row here.
 
 ``code`` is the model's number in ``MAV_CMD_USER_1`` param2; 0 there means
@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from types import ModuleType
 
 from sitl.physics.recoil import momentum, thesis, tube
-from sitl.physics.recoil.base import LaunchSettings, RecoilForce, Refusal, Separation
+from sitl.physics.recoil.recoil_common import LaunchSettings, RecoilForce, Refusal, Separation
 
 #: param2 = 0 in the launch command: use the vehicle's configured model.
 VEHICLE_DEFAULT_CODE = 0

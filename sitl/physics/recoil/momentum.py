@@ -21,8 +21,8 @@ from __future__ import annotations
 
 from sitl.core.frames import Vec3, body_to_ned, cross
 from sitl.physics.model import VehicleState
-from sitl.physics.params import VehicleParams
-from sitl.physics.recoil.base import (
+from sitl.physics.vehicle_params import VehicleParams
+from sitl.physics.recoil.recoil_common import (
     LaunchSettings,
     RecoilForce,
     Refusal,
@@ -31,7 +31,7 @@ from sitl.physics.recoil.base import (
     split_bodies,
 )
 from sitl.physics.rigid_body import invert3
-from sitl.physics.rocket import RocketState
+from sitl.physics.rocket_ballistic import RocketState
 
 NAME = "momentum"
 SUMMARY = "momentum exchange at the launcher mount, a recoil fraction of it on the airframe, over a pulse"

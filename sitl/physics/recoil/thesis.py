@@ -16,16 +16,16 @@ import math
 
 from sitl.core.frames import body_to_ned, euler_from_quat, quat_from_euler
 from sitl.physics.model import QuadModel, VehicleState
-from sitl.physics.params import VehicleParams
-from sitl.physics.recoil.base import (
+from sitl.physics.vehicle_params import VehicleParams
+from sitl.physics.recoil.recoil_common import (
     LaunchSettings,
     RecoilForce,
     Refusal,
     Separation,
     split_bodies,
 )
-from sitl.physics.rocket import RocketState
-from sitl.thesis import PITCH_AFTER_LAUNCH_STUDY_DEG, min_launch_velocity, v_q0_squared
+from sitl.physics.rocket_ballistic import RocketState
+from sitl.thesis_equations import PITCH_AFTER_LAUNCH_STUDY_DEG, min_launch_velocity, v_q0_squared
 
 NAME = "thesis"
 SUMMARY = "the study's state jump (Eq. 52-53) and reaction force F_r (Eq. 58) for an open-loop window"

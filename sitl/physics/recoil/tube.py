@@ -30,15 +30,15 @@ import math
 
 from sitl.core.frames import Vec3, body_to_ned
 from sitl.physics.model import QuadModel, VehicleState
-from sitl.physics.params import VehicleParams
-from sitl.physics.recoil.base import (
+from sitl.physics.vehicle_params import VehicleParams
+from sitl.physics.recoil.recoil_common import (
     LaunchSettings,
     RecoilForce,
     Refusal,
     Separation,
     split_bodies,
 )
-from sitl.physics.rocket import RocketState
+from sitl.physics.rocket_ballistic import RocketState
 from sitl.physics.rocket_flight import RocketBody, rail_step
 
 NAME = "tube"

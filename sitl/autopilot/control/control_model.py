@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from sitl.physics.params import Matrix3, VehicleParams
+from sitl.physics.vehicle_params import Matrix3, VehicleParams
 from sitl.physics.rotors import RotorSet
 
 #: ArduCopter's default MOT_SPIN_MAX: the throttle its mixer calls full, which its rate gains'

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 from sitl.core.frames import Vec3, body_to_ned, cross, ned_to_body
 from sitl.physics.model import ExternalWrench, VehicleState
-from sitl.physics.params import VehicleParams
-from sitl.physics.rocket import RocketState
+from sitl.physics.vehicle_params import VehicleParams
+from sitl.physics.rocket_ballistic import RocketState
 
 
 @dataclass(frozen=True, slots=True)

@@ -3,7 +3,7 @@
 A twin flies the same floats as its reference on every machine whose build follows the rules of
 :mod:`sitl.core.engines` (no fused multiply-adds, no libm ``hypot``), but a study that claims the
 same ``runs.parquet`` on another cluster must be able to show which engines ran, and a cluster whose
-workers differ is refused rather than mixed (:mod:`sitl.study.engine`).
+workers differ is refused rather than mixed (:mod:`sitl.study.dask_runner`).
 """
 
 from __future__ import annotations
@@ -16,7 +16,7 @@ from pathlib import Path
 #: fast path → (the module that chose its engine, the compiled extension it loads)
 FAST_PATHS = {
     "kernel": ("sitl.physics.kernel", "sitl.physics._kernel"),
-    "control": ("sitl.autopilot.control.engine", "sitl.autopilot.control._cascade"),
+    "control": ("sitl.autopilot.control.compiled_cascade", "sitl.autopilot.control._cascade"),
     "estimator": ("sitl.autopilot.estimator_kernel", "sitl.autopilot._estimator"),
     "quiet": ("sitl.runtime.quiet", "sitl.runtime._quiet"),
 }

@@ -12,12 +12,12 @@ from __future__ import annotations
 import math
 
 from sitl.mavlink.dialect import MAV, ROCKET_SYSID_OFFSET
-from sitl.mavlink.encoders.rocket import (
+from sitl.mavlink.encoders.rocket_messages import (
     rocket_heading_cdeg,
     rocket_heartbeat,
     rocket_position,
 )
-from sitl.mavlink.services.base import Context, Out, Service
+from sitl.mavlink.services.service import Context, Out, Service
 
 POSITION_PERIOD_US = 100_000
 HEARTBEAT_PERIOD_US = 1_000_000

@@ -3,7 +3,7 @@
 A launch request passes the autopilot's interlocks here (armed, airborne, at or
 above ``LNCH_MIN_ALT``, a mode that allows it, no launch still in progress);
 the physical checks and the separation itself are the simulation's
-(:mod:`sitl.physics.launch`).  After separation the sequence is:
+(:mod:`sitl.physics.launch_physics`).  After separation the sequence is:
 
 ``OPEN_LOOP``
     the ``thesis`` model holds the motors for its window: the controllers are
@@ -32,7 +32,7 @@ from sitl.core.frames import Quat, Vec3
 from sitl.core.params import ParamDef
 from sitl.core.wire import unset
 from sitl.physics import recoil
-from sitl.physics.launch import Refusal
+from sitl.physics.launch_physics import Refusal
 
 PARAMS = (
     ParamDef("LNCH_MIN_ALT", 10.0, 0.0, 1000.0, "m", "Lowest height above home a launch is allowed at"),

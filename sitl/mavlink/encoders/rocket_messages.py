@@ -1,6 +1,6 @@
 """The rocket as its own MAVLink system: its HEARTBEAT and where it is.
 
-Shared by the rocket's service on our own vehicle link (:mod:`sitl.mavlink.services.rocket`)
+Shared by the rocket's service on our own vehicle link (:mod:`sitl.mavlink.services.rocket_system`)
 and by the side link beside ArduPilot (:mod:`sitl.mavlink.side_link`).
 """
 

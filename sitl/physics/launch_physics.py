@@ -14,8 +14,8 @@ import math
 
 from sitl.physics import recoil
 from sitl.physics.model import VehicleState
-from sitl.physics.params import LauncherParams, VehicleParams
-from sitl.physics.recoil.base import LaunchSettings, RecoilForce, Refusal, Separation
+from sitl.physics.vehicle_params import LauncherParams, VehicleParams
+from sitl.physics.recoil.recoil_common import LaunchSettings, RecoilForce, Refusal, Separation
 
 __all__ = ["LaunchSettings", "RecoilForce", "Refusal", "Separation", "MAX_LAUNCH_SPEED_MPS",
            "resolve_settings", "check_launch_request", "check_launch", "separate"]

@@ -39,7 +39,7 @@ from sitl.autopilot.events import (
 from sitl.mavlink.dialect import MAV
 from sitl.mavlink.encoders import ENCODERS
 from sitl.mavlink.encoders.system import Stamped, named_float
-from sitl.mavlink.services.base import Context, Out, Service, statustext
+from sitl.mavlink.services.service import Context, Out, Service, statustext
 from sitl.mavlink.services.mission import mission_current_message
 
 LAUNCH_BURST = (MAV.MAVLINK_MSG_ID_LOCAL_POSITION_NED, MAV.MAVLINK_MSG_ID_GLOBAL_POSITION_INT,

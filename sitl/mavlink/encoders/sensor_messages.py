@@ -18,7 +18,7 @@ from typing import Any
 from sitl.core.frames import ned_to_body
 from sitl.mavlink.dialect import MAV as M
 from sitl.mavlink.encoders.fields import deg_e7, heading_cdeg, i16, i32, u16
-from sitl.mavlink.services.base import Context
+from sitl.mavlink.services.service import Context
 from sitl.physics import atmosphere
 
 #: Earth's field at the default home, roughly (gauss, NED): 0.17 north, 0.48 down.

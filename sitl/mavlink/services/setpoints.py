@@ -22,7 +22,7 @@ from sitl.autopilot.events import Severity
 from sitl.core.geo import GeoPoint
 from sitl.core.wire import AMSL_FRAMES, Frame
 from sitl.mavlink.dialect import MAV
-from sitl.mavlink.services.base import Context, Inbound, Out, Service, say, targets_us
+from sitl.mavlink.services.service import Context, Inbound, Out, Service, say, targets_us
 
 IGNORE_POS, IGNORE_VEL, IGNORE_YAW = 0x7, 0x38, 0x400
 COMPLAINT_PERIOD_US = 1_000_000

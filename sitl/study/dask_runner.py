@@ -19,7 +19,7 @@ import time
 from typing import Any, Callable, NamedTuple
 
 from sitl.config.loader import VehicleConfig
-from sitl.runtime.engines import engine_report
+from sitl.runtime.engine_report import engine_report
 from sitl.study.runs import run_batch
 from sitl.study.spec import Study
 from sitl.study.store import ResultStore
