@@ -358,6 +358,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", default=None,
                     help="comma-separated sections to run (physics,loop,gym,sitl,ack,realtime,dispersion,memory,"
                          "bisection,arducopter,rotorpy); default all")
+    ap.add_argument("--save", type=Path, default=None, metavar="FILE",
+                    help="write the run's figures as JSON (docs/bench.json is the one the docs show)")
+    ap.add_argument("--update-docs", action="store_true",
+                    help="rewrite the README's and docs/performance.md's generated tables from the saved run "
+                         "(--save FILE, or docs/bench.json)")
     ap.add_argument("--fleet", default="10,40,100",
                     help="vehicle counts tried at real time in one process (10,40,100; 100 is --count's most)")
     args = ap.parse_args(argv)
@@ -454,6 +459,17 @@ def main(argv: list[str] | None = None) -> int:
             out["sitl_vs_rotorpy"] = round(float(out["sitl_rtf"]) / rp["rotorpy_rtf"], 1)
             print(f"  {rp['rotorpy_rtf']}x real time; our physics is {out['physics_vs_rotorpy']}x faster, "
                   f"our whole simulator (autopilot, MAVLink, telemetry) {out['sitl_vs_rotorpy']}x")
+    if args.save is not None:
+        out["date"] = time.strftime("%Y-%m-%d")
+        args.save.write_text(json.dumps(out, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+        print(f"saved {args.save}")
+    if args.update_docs:
+        from sitl.analysis.bench_figures import update
+        root = Path(__file__).resolve().parents[1]
+        saved = json.loads((args.save or root / "docs" / "bench.json").read_text(encoding="utf-8"))
+        for page in (root / "README.md", root / "docs" / "performance.md"):
+            page.write_text(update(page.read_text(encoding="utf-8"), saved), encoding="utf-8")
+            print(f"updated {page}")
     if args.json:
         print(json.dumps(out))
     return 0
