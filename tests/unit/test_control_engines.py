@@ -87,3 +87,18 @@ def test_the_compiled_quiet_loop_is_in_use_where_it_can_be_built():
         pytest.skip(f"no C compiler ({cc}) here")
     else:
         assert quiet.ENGINE == "c"
+
+
+def test_the_gains_layout_is_one_list_by_name():
+    # The C module publishes its layout (CASCADE_GAINS); the packer fills the tuple by name.
+    assert len(engine.GAIN_NAMES) == engine.N_GAINS == 42 and len(set(engine.GAIN_NAMES)) == 42
+    if engine.ENGINE == "c":
+        from sitl.autopilot.control import _cascade
+        assert _cascade.GAIN_NAMES == engine.GAIN_NAMES
+    values = dict.fromkeys(engine.GAIN_NAMES, 1.0)
+    assert engine.pack_gains(values) == (1.0,) * 42
+    del values["min_tilt_cos"]
+    with pytest.raises(KeyError, match="min_tilt_cos"):
+        engine.pack_gains(values)
+    with pytest.raises(KeyError, match="rate_yaw_imax"):
+        engine.pack_gains(dict(dict.fromkeys(engine.GAIN_NAMES, 1.0), rate_yaw_imax=0.5))

@@ -57,5 +57,33 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_cascade",
 
 PyMODINIT_FUNC PyInit__cascade(void)
 {
-    return PyModule_Create(&module);
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL)
+        return NULL;
+    /* The gains' layout by name (CASCADE_GAINS in _cascade_core.h): Python packs by it. */
+    static const char *names[] = {
+#define X(name) #name,
+        CASCADE_GAINS(X)
+#undef X
+    };
+    PyObject *t = PyTuple_New(N_GAINS);
+    if (t == NULL) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    for (Py_ssize_t i = 0; i < N_GAINS; i++) {
+        PyObject *s = PyUnicode_FromString(names[i]);
+        if (s == NULL) {
+            Py_DECREF(t);
+            Py_DECREF(m);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(t, i, s);
+    }
+    if (PyModule_AddObject(m, "GAIN_NAMES", t) < 0) {
+        Py_DECREF(t);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
 }

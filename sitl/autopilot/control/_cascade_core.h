@@ -10,7 +10,6 @@
 
 #define N_TARGET 16
 #define N_STATE 13
-#define N_GAINS 42
 #define N_PID 24
 #define N_MODEL 31
 #define H_POS 0
@@ -19,6 +18,24 @@
 #define V_POS 0
 #define V_OTHER 1
 #define V_THRUST 2
+
+/* The gains' layout, by name: the one list both sides follow.  C reads g[G_name]; Python packs
+   its values by these names (compiled_cascade.GAIN_NAMES), so a field out of place cannot go unseen. */
+#define CASCADE_GAINS(X) \
+    X(pos_xy_p) X(pos_z_p) X(accel_xy_mps2) X(accel_z_mps2) X(speed_h_mps) X(speed_up_mps) \
+    X(speed_dn_mps) X(angle_max_rad) X(ang_p_roll) X(ang_p_pitch) X(ang_p_yaw) \
+    X(rate_max_roll_radps) X(rate_max_pitch_radps) X(rate_max_yaw_radps) X(rate_d_filter_hz) \
+    X(vel_d_filter_hz) X(min_tilt_cos) X(min_up_force_g) X(vel_n_kp) X(vel_n_ki) X(vel_n_kd) \
+    X(vel_n_i_max) X(vel_e_kp) X(vel_e_ki) X(vel_e_kd) X(vel_e_i_max) X(vel_d_kp) X(vel_d_ki) \
+    X(vel_d_kd) X(vel_d_i_max) X(rate_roll_kp) X(rate_roll_ki) X(rate_roll_kd) X(rate_roll_i_max) \
+    X(rate_pitch_kp) X(rate_pitch_ki) X(rate_pitch_kd) X(rate_pitch_i_max) X(rate_yaw_kp) \
+    X(rate_yaw_ki) X(rate_yaw_kd) X(rate_yaw_i_max)
+enum cascade_gain {
+#define X(name) G_##name,
+    CASCADE_GAINS(X)
+#undef X
+    N_GAINS
+};
 
 static double dmin(double a, double b) { return a < b ? a : b; }
 static double dmax(double a, double b) { return a > b ? a : b; }
@@ -55,12 +72,13 @@ static double pid_update(double *s, const double *g, double d_alpha_hz, double e
 }
 
 /* position.py: PositionController.velocity_target then update; returns the acceleration (the velocity
-   PIDs' D filter is g[15]). */
+   PIDs' D filter is g[G_vel_d_filter_hz]). */
 static void position_update(const double *t, const double *x, const double *g, double *pid,
                             double dt, int freeze_xy, int freeze_z, double *accel)
 {
-    double pos_xy_p = g[0], pos_z_p = g[1], accel_xy = g[2], accel_z = g[3];
-    double vh = isnan(t[13]) ? g[4] : t[13];
+    double pos_xy_p = g[G_pos_xy_p], pos_z_p = g[G_pos_z_p];
+    double accel_xy = g[G_accel_xy_mps2], accel_z = g[G_accel_z_mps2];
+    double vh = isnan(t[13]) ? g[G_speed_h_mps] : t[13];
     int h = (int)t[0], v = (int)t[1];
     double vn, ve;
     if (h == H_POS) {
@@ -78,17 +96,17 @@ static void position_update(const double *t, const double *x, const double *g, d
         vn = vn * vh / sp;
         ve = ve * vh / sp;
     }
-    double up = isnan(t[14]) ? g[5] : t[14];
-    double dn = isnan(t[15]) ? g[6] : t[15];
+    double up = isnan(t[14]) ? g[G_speed_up_mps] : t[14];
+    double dn = isnan(t[15]) ? g[G_speed_dn_mps] : t[15];
     double vd;
     if (v == V_POS)
         vd = t[7] + sqrt_controller(t[4] - x[2], pos_z_p, accel_z * 2.0);
     else
         vd = t[7];
     vd = dmax(-up, dmin(dn, vd));
-    accel[0] = pid_update(pid + 0, g + 18, g[15], vn - x[3], dt, freeze_xy);
-    accel[1] = pid_update(pid + 4, g + 22, g[15], ve - x[4], dt, freeze_xy);
-    accel[2] = pid_update(pid + 8, g + 26, g[15], vd - x[5], dt, freeze_z);
+    accel[0] = pid_update(pid + 0, g + G_vel_n_kp, g[G_vel_d_filter_hz], vn - x[3], dt, freeze_xy);
+    accel[1] = pid_update(pid + 4, g + G_vel_e_kp, g[G_vel_d_filter_hz], ve - x[4], dt, freeze_xy);
+    accel[2] = pid_update(pid + 8, g + G_vel_d_kp, g[G_vel_d_filter_hz], vd - x[5], dt, freeze_z);
 }
 
 /* attitude.py: _quat_from_axes */
@@ -118,7 +136,7 @@ static void attitude_from_accel(const double *a, double yaw, double g, double an
                                 double *q, double *f)
 {
     double fx = a[0], fy = a[1], fz = a[2] - g;
-    fz = dmin(fz, -min_up_g * g);  /* attitude.py's MIN_UP_FORCE_G, passed in the gains (g[17]) */
+    fz = dmin(fz, -min_up_g * g);  /* attitude.py's MIN_UP_FORCE_G, passed in the gains (G_min_up_force_g) */
     double h = sqrt(fx * fx + fy * fy);
     double h_max = -fz * tan(angle_max);
     if (h > h_max) {
@@ -211,7 +229,7 @@ static int mix(double collective, const double *tau, const double *m, double spi
 static int cascade_step(const double *t, const double *x, const double *g, double *pid, const double *m, double dt,
                         int frozen, double spin_min, double *thr, double *collective_out, double *q_des)
 {
-    double mass = m[0], grav = m[1], angle_max = g[7], d_alpha = g[14];
+    double mass = m[0], grav = m[1], angle_max = g[G_angle_max_rad], d_alpha = g[G_rate_d_filter_hz];
     double collective;
     if ((int)t[0] == H_ANGLE) {
         double roll = t[8], pitch = t[9], yaw = t[11];
@@ -221,7 +239,7 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
         q_des[1] = sr * cp * cy - cr * spp * sy;
         q_des[2] = cr * spp * cy + sr * cp * sy;
         q_des[3] = cr * cp * sy - sr * spp * cy;
-        double tilt_cos = dmax(cos(roll) * cos(pitch), g[16]);  /* cascade.py's MIN_TILT_COS */
+        double tilt_cos = dmax(cos(roll) * cos(pitch), g[G_min_tilt_cos]);  /* cascade.py's MIN_TILT_COS */
         if ((int)t[1] == V_THRUST) {
             collective = t[10] * (mass * grav) / tilt_cos;
         } else {
@@ -232,7 +250,7 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
     } else {
         double acc[3], f[3];
         position_update(t, x, g, pid, dt, frozen, frozen, acc);
-        attitude_from_accel(acc, t[11], grav, angle_max, g[17], q_des, f);
+        attitude_from_accel(acc, t[11], grav, angle_max, g[G_min_up_force_g], q_des, f);
         double w = x[6], qx = x[7], qy = x[8], qz = x[9];
         double zb0 = 2 * (qx * qz + w * qy), zb1 = 2 * (qy * qz - w * qx), zb2 = 1 - 2 * (qx * qx + qy * qy);
         collective = dmax(0.0, -mass * (f[0] * zb0 + f[1] * zb1 + f[2] * zb2));
@@ -249,13 +267,13 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
     double k = vn > 1e-12 ? 2.0 * atan2(vn, e[0]) / vn : 2.0;
     double rates[3];
     for (int i = 0; i < 3; i++) {
-        double r = g[8 + i] * k * e[i + 1] + (i == 2 ? t[12] : 0.0);
-        rates[i] = dmax(-g[11 + i], dmin(g[11 + i], r));
+        double r = g[G_ang_p_roll + i] * k * e[i + 1] + (i == 2 ? t[12] : 0.0);
+        rates[i] = dmax(-g[G_rate_max_roll_radps + i], dmin(g[G_rate_max_roll_radps + i], r));
     }
     /* attitude.py: torque = I alpha + w x I w */
     double alpha[3];
     for (int i = 0; i < 3; i++)
-        alpha[i] = pid_update(pid + 12 + 4 * i, g + 30 + 4 * i, d_alpha, rates[i] - x[10 + i], dt, frozen) * m[28 + i];
+        alpha[i] = pid_update(pid + 12 + 4 * i, g + G_rate_roll_kp + 4 * i, d_alpha, rates[i] - x[10 + i], dt, frozen) * m[28 + i];
     const double *I = m + 2;
     double p = x[10], q = x[11], r = x[12];
     double hx = I[0] * p + I[1] * q + I[2] * r, hy = I[3] * p + I[4] * q + I[5] * r;

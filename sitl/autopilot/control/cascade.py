@@ -72,13 +72,19 @@ class ControlCascade:
         # velocity PIDs: say so here rather than let a different one go unseen.
         if len({p.d_filter_hz for p in ac.rate_pid}) != 1 or len({p.d_filter_hz for p in pc.vel_pid}) != 1:
             raise ValueError("the compiled cascade needs one D-filter cut-off per PID group (rate, velocity)")
-        g = [pc.pos_xy_p, pc.pos_z_p, pc.accel_xy_mps2, pc.accel_z_mps2, pc.speed_h_mps, pc.speed_up_mps,
-             pc.speed_dn_mps, ac.angle_max_rad, *ac.ang_p, *ac.rate_max_radps, ac.rate_pid[0].d_filter_hz,
-             pc.vel_pid[0].d_filter_hz, MIN_TILT_COS, MIN_UP_FORCE_G]
-        for pid in (*pc.vel_pid, *ac.rate_pid):
-            g += [pid.kp, pid.ki, pid.kd, pid.i_max]
-        assert len(g) == engine.N_GAINS
-        return tuple(float(v) for v in g)
+        values = {"pos_xy_p": pc.pos_xy_p, "pos_z_p": pc.pos_z_p, "accel_xy_mps2": pc.accel_xy_mps2,
+                  "accel_z_mps2": pc.accel_z_mps2, "speed_h_mps": pc.speed_h_mps, "speed_up_mps": pc.speed_up_mps,
+                  "speed_dn_mps": pc.speed_dn_mps, "angle_max_rad": ac.angle_max_rad,
+                  "ang_p_roll": ac.ang_p[0], "ang_p_pitch": ac.ang_p[1], "ang_p_yaw": ac.ang_p[2],
+                  "rate_max_roll_radps": ac.rate_max_radps[0], "rate_max_pitch_radps": ac.rate_max_radps[1],
+                  "rate_max_yaw_radps": ac.rate_max_radps[2], "rate_d_filter_hz": ac.rate_pid[0].d_filter_hz,
+                  "vel_d_filter_hz": pc.vel_pid[0].d_filter_hz, "min_tilt_cos": MIN_TILT_COS,
+                  "min_up_force_g": MIN_UP_FORCE_G}
+        for group, pid in zip(("vel_n", "vel_e", "vel_d", "rate_roll", "rate_pitch", "rate_yaw"),
+                              (*pc.vel_pid, *ac.rate_pid)):
+            values.update({f"{group}_kp": pid.kp, f"{group}_ki": pid.ki, f"{group}_kd": pid.kd,
+                           f"{group}_i_max": pid.i_max})
+        return engine.pack_gains(values)
 
     def _pack_model(self, model: ControlModel) -> tuple[float, ...]:
         key = id(model)

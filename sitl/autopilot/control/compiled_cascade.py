@@ -14,10 +14,7 @@ The C function takes flat tuples; their layouts (indices)::
                  2..4 position NED  5..7 velocity NED  8 roll  9 pitch  10 thrust fraction
                  11 yaw  12 yaw rate  13 speed_h  14 speed_up  15 speed_dn (NaN: the WPNAV default)
     state (13)   position 0..2, velocity 3..5, quaternion 6..9, body rates 10..12
-    gains (42)   0 PSC_POSXY_P  1 PSC_POSZ_P  2 accel xy  3 accel z  4 speed h  5 up  6 down
-                 7 ANGLE_MAX (rad)  8..10 ATC_ANG_*_P  11..13 rate limits (rad/s)  14 rate D filter (Hz)
-                 15 velocity D filter (Hz)  16 MIN_TILT_COS (cascade.py)  17 MIN_UP_FORCE_G (attitude.py)
-                 18.. six PIDs (kp, ki, kd, i_max): velocity N, E, D, then rate roll, pitch, yaw
+    gains (42)   by name: :data:`GAIN_NAMES` (CASCADE_GAINS in _cascade_core.h, checked equal at import)
     pid (24)     six PIDs (integral, last error, has a last error, D filter state)
     model (31)   0 mass  1 g  2..10 inertia (rows)  11 rotor max thrust  12..27 inverse allocation (rows)
                  28..30 rate output gain (rad/s² per unit of normalised rate output, x y z)
@@ -33,18 +30,42 @@ from sitl.autopilot.control.position import ANGLE, POS, THRUST
 from sitl.core.engines import wants_compiled
 
 HORIZONTAL = {POS: 0.0, "vel": 1.0, ANGLE: 2.0}
-N_GAINS = 42
 NAN = float("nan")
+_PID_FIELDS = ("kp", "ki", "kd", "i_max")
+#: The gains' layout by name, in order: the compiled module's own list (CASCADE_GAINS in
+#: _cascade_core.h) when it is built, and checked against this one at import; the packer fills
+#: the tuple by these names, so a field out of place fails here instead of flying wrong.
+GAIN_NAMES: tuple[str, ...] = (
+    "pos_xy_p", "pos_z_p", "accel_xy_mps2", "accel_z_mps2", "speed_h_mps", "speed_up_mps", "speed_dn_mps",
+    "angle_max_rad", "ang_p_roll", "ang_p_pitch", "ang_p_yaw", "rate_max_roll_radps", "rate_max_pitch_radps",
+    "rate_max_yaw_radps", "rate_d_filter_hz", "vel_d_filter_hz", "min_tilt_cos", "min_up_force_g",
+    *(f"{group}_{field}" for group in ("vel_n", "vel_e", "vel_d", "rate_roll", "rate_pitch", "rate_yaw")
+      for field in _PID_FIELDS),
+)
+N_GAINS = len(GAIN_NAMES)
 
 step: Callable | None = None
 #: "c" when the compiled cascade runs the tick, "python" otherwise.
 ENGINE = "python"
 if wants_compiled("CONTROL"):
     try:
+        from sitl.autopilot.control._cascade import GAIN_NAMES as _C_GAIN_NAMES
         from sitl.autopilot.control._cascade import step  # type: ignore[no-redef]  # noqa: F401 - the twin
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): the Python cascade runs
-        pass
+        _C_GAIN_NAMES = GAIN_NAMES
+    if tuple(_C_GAIN_NAMES) != GAIN_NAMES:
+        raise ImportError("the compiled cascade's gains layout differs from compiled_cascade.GAIN_NAMES: "
+                          f"{list(_C_GAIN_NAMES)} against {list(GAIN_NAMES)} (rebuild: pip install -e .)")
+
+
+def pack_gains(values: dict[str, float]) -> tuple[float, ...]:
+    """The gains tuple in the layout's order from ``values`` by name (KeyError naming what is missing)."""
+    missing = [n for n in GAIN_NAMES if n not in values]
+    extra = [n for n in values if n not in GAIN_NAMES]
+    if missing or extra:
+        raise KeyError(f"gains: missing {missing}, unknown {extra}")
+    return tuple(float(values[n]) for n in GAIN_NAMES)
 
 
 def vertical_code(vertical: str) -> float:
