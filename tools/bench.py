@@ -129,7 +129,7 @@ def bench_gym(episodes: int, repeats: int, resets: int = 500) -> dict[str, float
             env.reset()
         best_reset = min(best_reset, (time.perf_counter() - t0) / resets)
     return {"gym_steps_per_s": round(1.0 / best_step), "gym_resets_per_s": round(1.0 / best_reset),
-            "gym_rtf": round(env._dt_s / best_step, 1)}
+            "gym_rtf": round(1.0 / env.agent_rate_hz / best_step, 1)}
 
 
 def bench_sitl(sim_s: float, repeats: int) -> dict[str, float]:

@@ -41,7 +41,7 @@ from sitl.autopilot.control import attitude as attitude_mod
 from sitl.autopilot.control import position as position_mod
 from sitl.autopilot.control.cascade import ControlCascade
 from sitl.autopilot.control.control_model import ControlModel
-from sitl.autopilot.control.offboard import Offboard, OffboardCommand, OutputResidual
+from sitl.autopilot.control.offboard import OffboardCommand, OutputResidual, offboard_throttles
 from sitl.autopilot.control.position import NavTarget
 from sitl.autopilot.estimator import Estimator
 from sitl.autopilot.events import EventQueue, Severity
@@ -116,7 +116,6 @@ class Autopilot(Commander):
         #: an outside controller's command (:mod:`.control.offboard`), held until replaced; None: the
         #: cascade alone.  It acts only where the cascade flies (armed, airborne, no open-loop window).
         self.offboard: OffboardCommand | None = None
-        self._offboard = Offboard()
         self.mission = MissionExecutor()
         self.launch = LaunchSequencer()
         self.failsafes = Failsafes()
@@ -385,7 +384,7 @@ class Autopilot(Commander):
         # A residual rides on the cascade's own throttles; rates and thrust replace the loops above them.
         baseline = self.cascade.update(target, s.pos_ned_m, s.vel_ned_mps, s.q_wxyz, s.omega_frd_radps,
                                        self.model, dt_s) if isinstance(command, OutputResidual) else None
-        return self._offboard.throttles(command, self.cascade, baseline, s.omega_frd_radps, self.model, dt_s)
+        return offboard_throttles(command, self.cascade, baseline, s.omega_frd_radps, self.model, dt_s)
 
     # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
     def next_python_check_us(self, estimating: bool) -> int:

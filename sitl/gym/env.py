@@ -40,6 +40,7 @@ import numpy as np
 from gymnasium import spaces
 
 from sitl.autopilot.control.offboard import OffboardCommand, OutputResidual, RateThrust
+from sitl.autopilot.launch_sequence import tilt_deg
 from sitl.config import load_vehicle
 from sitl.gym import observation
 from sitl.gym.episode import Episode, EpisodeSource
@@ -183,8 +184,8 @@ class LaunchRecoveryEnv(gym.Env):
             sim.events.clear()  # the link's texts: nobody reads them here
 
         s = sim.state
-        q = s.q_wxyz
-        tilt = math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (q[1] * q[1] + q[2] * q[2]))))
+        tilt_d = tilt_deg(s.q_wxyz)
+        tilt = math.radians(tilt_d)
         sp = self._current_setpoint()
         dx, dy, dz = s.pos_ned_m[0] - sp[0], s.pos_ned_m[1] - sp[1], s.pos_ned_m[2] - sp[2]
         distance = math.sqrt(dx * dx + dy * dy + dz * dz)
@@ -196,7 +197,7 @@ class LaunchRecoveryEnv(gym.Env):
         effort = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2] + a[3] * a[3]) * 0.25
         reward = step_reward(self.weights, self._dt_s, height_loss, distance, tilt, effort, terminated)
         info = self._info()
-        info.update(tilt_deg=math.degrees(tilt), distance_m=distance, height_loss_m=height_loss,
+        info.update(tilt_deg=tilt_d, distance_m=distance, height_loss_m=height_loss,
                     crashed=crashed, over_tilt=over_tilt)
         if terminated or truncated:
             info["episode_report"] = vehicle_outcome(sim)
@@ -237,7 +238,7 @@ class LaunchRecoveryEnv(gym.Env):
         self._launched_us = sim.t_us
         out = sim.launch(self._velocity, **self._launch_args)
         if not out.accepted:
-            self.launch_refusal = out.refusal.reason if out.refusal is not None else "refused"
+            self.launch_refusal = out.reason or "refused"
 
     def _current_setpoint(self) -> tuple[float, float, float]:
         """What the autopilot holds (kept through an open-loop window, when it asks for nothing)."""
@@ -255,14 +256,17 @@ class LaunchRecoveryEnv(gym.Env):
         state = sim.state if self.observe_truth else ap.state
         if sp is None:
             sp = self._current_setpoint()
-        launched_us = self._launched_us if self.launch_refusal is None else None
+        launched_us = self._launched_at_us()
         t_launch = 0.0 if launched_us is None else (sim.t_us - launched_us) * 1e-6
-        launched = launched_us is not None
-        phase = observation.PHASE[ap.launch.phase] if launched else 0.0
+        phase = 0.0 if launched_us is None else observation.PHASE[ap.launch.phase]
         return observation.observe(state, sp, self._yaw_sp, t_launch, phase, sim.throttle)
 
+    def _launched_at_us(self) -> int | None:
+        """When the rocket left (µs), None before the launch or when it was refused."""
+        return self._launched_us if self.launch_refusal is None else None
+
     def _info(self) -> dict[str, Any]:
-        return {"t_s": self.sim.t_us * 1e-6, "launched": self._launched_us is not None and self.launch_refusal is None,
+        return {"t_s": self.sim.t_us * 1e-6, "launched": self._launched_at_us() is not None,
                 "launch_refusal": self.launch_refusal}
 
     # -- pictures ----------------------------------------------------------------------------------

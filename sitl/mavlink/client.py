@@ -27,6 +27,7 @@ from pymavlink import mavutil  # noqa: E402 - MAVLINK20 must be set before pymav
 from sitl.autopilot.mission.items import MissionItem  # noqa: E402 - after pymavlink, for the same reason
 from sitl.mavlink.dialect import MAV  # noqa: E402 - after pymavlink, for the same reason
 from sitl.mavlink.mission_messages import item_to_message, items_to_messages  # noqa: E402 - after pymavlink, for the same reason
+from sitl.mavlink.vehicle import HANDLER_ERROR_MARK  # noqa: E402 - after pymavlink, for the same reason
 
 #: Our client identity: not 255/190 (MAVSDK ignores that pair) and not 245.
 CLIENT_SYSID = 250
@@ -42,10 +43,6 @@ def free_udp_port() -> int:
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
-
-
-#: What the vehicle logs when one of its handlers or services raised (see :mod:`.vehicle`).
-HANDLER_ERROR_MARK = "handler error:"
 
 
 @dataclass

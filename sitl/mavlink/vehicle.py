@@ -50,6 +50,10 @@ from sitl.runtime.ports import VehiclePorts
 
 log = logging.getLogger(__name__)
 
+#: What every logged handler or service exception begins with: the spawned simulator's tests count it
+#: (:meth:`sitl.mavlink.client.Spawned.handler_errors`).
+HANDLER_ERROR_MARK = "handler error:"
+
 #: How many recent packets a vehicle with peers remembers to drop copies.  Copies arrive together
 #: (one send to every socket); well under 256, or a client's sequence number wrapping round would
 #: make a new packet look like an old one.
@@ -174,7 +178,7 @@ class MavlinkVehicle:
             except Exception:  # noqa: BLE001 - one bad packet must not stop the vehicle
                 # A handler bug, not the peer's fault: log it loudly, answer nothing.
                 self.handler_errors += 1
-                log.exception("handler error: %s failed on %s", getattr(handler, "__qualname__", handler), mtype)
+                log.exception(HANDLER_ERROR_MARK + " %s failed on %s", getattr(handler, "__qualname__", handler), mtype)
                 continue
             if self._persist is not None:
                 self._persist()
@@ -207,7 +211,7 @@ class MavlinkVehicle:
                 outs = svc.tick(ctx)
             except Exception:  # noqa: BLE001 - a bug in one service must not silence the others
                 self.handler_errors += 1
-                log.exception("handler error: %s.tick failed", type(svc).__name__)
+                log.exception(HANDLER_ERROR_MARK + " %s.tick failed", type(svc).__name__)
                 continue
             if outs:
                 self._send(outs, None, ctx)

@@ -33,6 +33,8 @@ class ControlModel:
     alloc_inv: tuple[tuple[float, float, float, float], ...]
     #: angular acceleration (rad/s², body x, y, z) per unit of ArduCopter's normalised rate output
     rate_output_gain: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    #: rows of the allocation: [T, τx, τy, τz][i] = Σ_j allocation[i][j]·(rotor thrust j)
+    allocation: tuple[tuple[float, float, float, float], ...] = ()
 
     @classmethod
     def from_vehicle(cls, vehicle: VehicleParams, rocket_loaded: bool) -> "ControlModel":
@@ -43,7 +45,8 @@ class ControlModel:
         inv = np.linalg.inv(alloc)
         return cls(mass.mass_kg, mass.inertia_kgm2, vehicle.gravity_mps2, vehicle.rotor.max_thrust_n,
                    tuple((float(r[0]), float(r[1]), float(r[2]), float(r[3])) for r in inv),
-                   rate_output_gain(alloc, vehicle.rotor.max_thrust_n, mass.inertia_kgm2))
+                   rate_output_gain(alloc, vehicle.rotor.max_thrust_n, mass.inertia_kgm2),
+                   tuple((float(r[0]), float(r[1]), float(r[2]), float(r[3])) for r in alloc))
 
     @property
     def weight_n(self) -> float:

@@ -18,8 +18,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numpy as np
-
 from sitl.autopilot.control.attitude import mix
 from sitl.autopilot.control.cascade import ControlCascade
 from sitl.autopilot.control.control_model import ControlModel
@@ -46,36 +44,24 @@ class OutputResidual:
 OffboardCommand = RateThrust | OutputResidual
 
 
-class Offboard:
-    """Turns an offboard command into rotor throttles with the cascade's controllers and mixer."""
-
-    def __init__(self) -> None:
-        #: the allocation matrix (rows: thrust, τx, τy, τz; a column per rotor) of each model
-        self._alloc: dict[int, np.ndarray] = {}
-
-    def _allocation(self, model: ControlModel) -> np.ndarray:
-        a = self._alloc.get(id(model))
-        if a is None:
-            a = self._alloc[id(model)] = np.linalg.inv(np.array(model.alloc_inv, dtype=float))
-        return a
-
-    def throttles(self, command: OffboardCommand, cascade: ControlCascade, baseline: tuple[float, ...] | None,
-                  omega_frd_radps: Vec3, model: ControlModel, dt_s: float) -> tuple[float, float, float, float]:
-        """Rotor throttles (0..1) for ``command``; ``baseline`` is the cascade's own this tick (a residual's)."""
-        if isinstance(command, OutputResidual):
-            assert baseline is not None
-            # What the cascade's throttles make (thrust ∝ throttle²), plus the residual.
-            t_max = model.rotor_max_thrust_n
-            wrench = self._allocation(model) @ np.array([t_max * u * u for u in baseline])
-            collective = float(wrench[0]) + command.collective_weight_fraction * model.weight_n
-            b, inertia = model.rate_output_gain, model.inertia_kgm2
-            u = command.rpy_output
-            torque: Vec3 = (float(wrench[1]) + inertia[0][0] * b[0] * u[0],
-                            float(wrench[2]) + inertia[1][1] * b[1] * u[1],
-                            float(wrench[3]) + inertia[2][2] * b[2] * u[2])
-        else:
-            collective = command.thrust_fraction * 4.0 * model.rotor_max_thrust_n
-            torque = cascade.attitude.torque(command.rates_frd_radps, omega_frd_radps, model, dt_s, cascade.saturated)
-        throttles, cascade.saturated = mix(max(0.0, collective), torque, model, cascade.spin_min)
-        cascade.last_collective_n = collective
-        return throttles
+def offboard_throttles(command: OffboardCommand, cascade: ControlCascade, baseline: tuple[float, ...] | None,
+                       omega_frd_radps: Vec3, model: ControlModel, dt_s: float) -> tuple[float, float, float, float]:
+    """Rotor throttles (0..1) for ``command``; ``baseline`` is the cascade's own this tick (a residual's)."""
+    if isinstance(command, OutputResidual):
+        assert baseline is not None
+        # What the cascade's throttles make (thrust ∝ throttle²), plus the residual.
+        t_max = model.rotor_max_thrust_n
+        thrusts = [t_max * u * u for u in baseline]
+        wrench = [sum(a * f for a, f in zip(row, thrusts)) for row in model.allocation]
+        collective = wrench[0] + command.collective_weight_fraction * model.weight_n
+        b, inertia = model.rate_output_gain, model.inertia_kgm2
+        u = command.rpy_output
+        torque: Vec3 = (wrench[1] + inertia[0][0] * b[0] * u[0],
+                        wrench[2] + inertia[1][1] * b[1] * u[1],
+                        wrench[3] + inertia[2][2] * b[2] * u[2])
+    else:
+        collective = command.thrust_fraction * 4.0 * model.rotor_max_thrust_n
+        torque = cascade.attitude.torque(command.rates_frd_radps, omega_frd_radps, model, dt_s, cascade.saturated)
+    throttles, cascade.saturated = mix(max(0.0, collective), torque, model, cascade.spin_min)
+    cascade.last_collective_n = collective
+    return throttles
