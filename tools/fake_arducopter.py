@@ -29,6 +29,7 @@ import sys
 import time
 
 from sitl.autopilot.autopilot import Autopilot
+from sitl.autopilot.commander import Commander
 from sitl.autopilot.launch_sequence import tilt_deg
 from sitl.autopilot.modes import ModeId
 from sitl.config import load_vehicle
@@ -82,6 +83,7 @@ class Link:
 def fly(args: argparse.Namespace) -> dict:
     cfg = load_vehicle(args.vehicle)
     ap = Autopilot(cfg.vehicle, DEFAULT_HOME, param_overrides={"AHRS_EKF_TYPE": 10})
+    cmd = Commander(ap)
     link = Link(args.host, 9002 + 10 * args.instance, args.timeout)
     pwm = [1000] * 4 + [1500] * 4 + [1000] + [1500] * 7   # SERVO9 (the launcher) low
     rate = args.rate
@@ -104,7 +106,7 @@ def fly(args: argparse.Namespace) -> dict:
         throttle = ap.update(int(round(doc["timestamp"] * 1e6)), state,
                              BatteryState(0.0, bat.get("voltage", 0.0), bat.get("current", 0.0)))
         if not armed and t_s >= 0.5:
-            ok = ap.set_mode(ModeId.GUIDED).ok and ap.arm().ok and ap.takeoff(args.alt).ok
+            ok = cmd.set_mode(ModeId.GUIDED).ok and cmd.arm().ok and cmd.takeoff(args.alt).ok
             if not ok:
                 raise RuntimeError("the autopilot refused GUIDED, arming or the takeoff")
             armed = True

@@ -99,12 +99,12 @@ def soak(sim_seconds: float, mission_path: str, sample_every_s: float = 60.0) ->
     try:
         while (sim.t_us - t0_sim) < sim_seconds * 1e6:
             sim.reset("ground")
-            ap = sim.autopilot
-            assert ap is not None  # the soak flies the autopilot
-            ap.load_mission(mission)
-            ap.set_mode(ModeId.GUIDED)
-            ap.arm()
-            if ap.start_mission().ok:
+            ap, cmd = sim.autopilot, sim.commands
+            assert ap is not None and cmd is not None  # the soak flies the autopilot
+            cmd.load_mission(mission)
+            cmd.set_mode(ModeId.GUIDED)
+            cmd.arm()
+            if cmd.start_mission().ok:
                 run(400.0, lambda ap=ap: not ap.armed)
                 rep.missions_completed += int(not ap.armed and sim.state.landed)
             launches: tuple[tuple[str, dict[str, Any], float], ...] = (

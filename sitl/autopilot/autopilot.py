@@ -35,7 +35,6 @@ from sitl.autopilot import (
     rc_input,
     return_home,
 )
-from sitl.autopilot.commander import Commander
 from sitl.autopilot.context import FlightContext, LaunchRequest, PilotInput, Requests
 from sitl.autopilot.control import attitude as attitude_mod
 from sitl.autopilot.control import position as position_mod
@@ -52,6 +51,7 @@ from sitl.autopilot.launch_sequence import LaunchPhase, LaunchSequencer, tilt_de
 from sitl.autopilot.mission import executor as mission_executor
 from sitl.autopilot.mission.executor import MissionExecutor
 from sitl.autopilot.modes import MODE_CLASSES, FlightMode, ModeId
+from sitl.autopilot.outcome import Outcome, denied
 from sitl.autopilot.outputs import Outputs
 from sitl.autopilot.rc_input import RcInput
 from sitl.autopilot.yaw import YawControl
@@ -100,7 +100,7 @@ FIRST_TICK_S = 0.0025
 IDLE = (0.0, 0.0, 0.0, 0.0)
 
 
-class Autopilot(Commander):
+class Autopilot:
     """ArduCopter-style flight software for one vehicle (see the module docstring)."""
 
     def __init__(self, vehicle: VehicleParams, home: GeoPoint, events: EventQueue | None = None,
@@ -129,7 +129,7 @@ class Autopilot(Commander):
         self.readings: Readings | None = None
         self._models = {True: ControlModel.from_vehicle(vehicle, True),
                         False: ControlModel.from_vehicle(vehicle, False)}
-        self._modes: dict[ModeId, FlightMode] = {mid: cls() for mid, cls in MODE_CLASSES.items()}
+        self.modes: dict[ModeId, FlightMode] = {mid: cls() for mid, cls in MODE_CLASSES.items()}
         self.ctx = FlightContext(self.params, self.local, self.mission, self.cascade.position.limits,
                                  self.cascade.attitude.angle_max_rad)
         self.params.on_change(self._on_param)
@@ -160,8 +160,8 @@ class Autopilot(Commander):
         self.outputs.reset()
         self.yaw.clear()
         self.fence.reset()
-        self._liftoff = False
-        self._idle_since_us: int | None = None
+        self.liftoff = False
+        self.idle_since_us: int | None = None
         self.estimator.reset(state.pos_ned_m, state.vel_ned_mps, state.q_wxyz, self.now_us)
         self.ekf_failsafe = False
         self._ekf_bad_since_us: int | None = None
@@ -173,8 +173,8 @@ class Autopilot(Commander):
         self.cascade.saturated = False
         self.cascade.last_collective_n = 0.0
         self.mission.reset()
-        self.mode = self._modes[mode]
-        self._call_mode(lambda ctx: self.mode.enter(ctx))
+        self.mode = self.modes[mode]
+        self.call_mode(lambda ctx: self.mode.enter(ctx))
 
 
     @property
@@ -247,7 +247,7 @@ class Autopilot(Commander):
         c.launch_busy = self.pending_launch is not None or self.launch.active
         return c
 
-    def _call_mode(self, fn):
+    def call_mode(self, fn):
         """Run ``fn(ctx)`` on a fresh context and carry out what it asked for; returns its result."""
         ctx = self._context()
         out = fn(ctx)
@@ -259,30 +259,67 @@ class Autopilot(Commander):
     def _carry_out(self, req: Requests) -> None:
         self.events.extend(req.events)
         if req.takeoff:
-            self._liftoff = True
+            self.liftoff = True
         if req.nav_speed_mps is not None:
             self.nav_speed_mps = req.nav_speed_mps
         if req.launch is not None:
             self.pending_launch = req.launch
         for name, args in req.actions:
-            out = getattr(self, name)(*args)
+            out = self.do_item(name, args)
             if not out.ok:
                 self.status(f"Mission: {out.reason}", Severity.WARNING)
         if req.disarm_reason is not None and self.armed:
-            self._disarm(req.disarm_reason)
+            self.stop_motors(req.disarm_reason)
 
-    def _apply_failsafe(self, action: FailsafeAction | None) -> None:
+    def do_item(self, name: str, args: tuple) -> Outcome:
+        """One DO command, from a mission item or a ground station: ``condition_yaw`` (angle_deg,
+        rate_dps, direction, relative), ``set_roi`` (point NED or None), ``set_servo`` (channel, pwm_us)
+        or ``set_relay`` (relay, on)."""
+        if name == "condition_yaw":
+            angle_deg, rate_dps, direction, relative = args
+            return self.yaw.condition_yaw(angle_deg, rate_dps, direction, relative, self.yaw_target)
+        if name == "set_roi":
+            return self.yaw.set_roi(*args)
+        if name == "set_servo":
+            return self.outputs.set_servo(*args)
+        if name == "set_relay":
+            return self.outputs.set_relay(*args)
+        return denied(f"no DO command {name!r}")
+
+    def apply_failsafe(self, action: FailsafeAction | None) -> None:
         if action is None:
             return
         self.status(action.text, action.severity)
         if action.mode is None or self.mode_id is action.mode:
             return
-        if not self.set_mode(action.mode).ok and action.fallback is not None:
-            self.set_mode(action.fallback)
+        if self.change_mode(action.mode) is not None and action.fallback is not None:
+            self.change_mode(action.fallback)
 
-    def _disarm(self, text: str) -> None:
+    def change_mode(self, mid: ModeId) -> str | None:
+        """Enter flight mode ``mid``: None once in it, else why not (and a STATUSTEXT when the mode
+        refused).  A ground station's request comes through :meth:`.commander.Commander.set_mode`."""
+        if mid is self.mode_id:
+            return None
+        new = self.modes.get(mid)
+        if new is None:
+            return f"{mid.name} is not supported by this vehicle"
+        problem = self.call_mode(lambda ctx: new.enter(ctx))
+        if problem and not self.armed and self.landed:
+            # ArduCopter takes any of its modes on the ground while disarmed (AUTO with no mission, RTL)
+            # and checks the mode when it arms ("PreArm: Mode requires mission", "Arm: ... not armable").
+            problem = None
+        if problem:
+            self.status(f"Mode change to {mid.name} failed: {problem}", Severity.WARNING)
+            return problem
+        self.mode = new
+        self.yaw.clear()  # CONDITION_YAW and the region of interest end with the mode, as in ArduCopter
+        if mid is not ModeId.AUTO and self.mission.started:
+            self.mission.restart_current()  # AUTO resumes the current item from where it is then
+        return None
+
+    def stop_motors(self, text: str) -> None:
         self.armed = False
-        self._liftoff = False
+        self.liftoff = False
         self.status(text, Severity.INFO)
 
 
@@ -290,7 +327,7 @@ class Autopilot(Commander):
         """The vehicle crashed: stop the motors (ArduCopter's "Crash: Disarming")."""
         if self.armed:
             self.armed = False
-            self._liftoff = False
+            self.liftoff = False
             self.status("Crash: Disarming", Severity.EMERGENCY)
 
     def launch_interlocks(self) -> Refusal | None:
@@ -342,7 +379,7 @@ class Autopilot(Commander):
         if t_us >= self._next_battery_check_us:
             self._next_battery_check_us = t_us + BATTERY_CHECK_US
             remaining = self.params.get("BATT_CAPACITY") - battery.consumed_mah
-            self._apply_failsafe(self.failsafes.check_battery(
+            self.apply_failsafe(self.failsafes.check_battery(
                 t_us, battery.voltage_v, remaining, self.params, self.armed and not self.landed))
         if t_us >= self._next_fence_check_us:
             self._next_fence_check_us = t_us + FENCE_CHECK_US
@@ -359,9 +396,9 @@ class Autopilot(Commander):
             self.cascade.reset()
             self.last_target = None
             return self.outputs.motor_test_throttles(t_us) or IDLE
-        if self.landed and not self._liftoff:
+        if self.landed and not self.liftoff:
             return self._idle_on_ground()
-        self._idle_since_us = None
+        self.idle_since_us = None
         if self.yaw.active and self.mode_id in AUTO_YAW_MODES:
             self.yaw_target = self.yaw.steer(self.yaw_target, state.pos_ned_m, dt_s,
                                              self.params.get_si("ATC_SLEW_YAW"))
@@ -374,7 +411,7 @@ class Autopilot(Commander):
             self._carry_out(req)
         if not self.armed:  # the mode landed and disarmed
             return IDLE
-        if self.landed and not self._liftoff:
+        if self.landed and not self.liftoff:
             return self._idle_on_ground()
         s = self.state
         command = self.offboard
@@ -404,16 +441,16 @@ class Autopilot(Commander):
         self.last_target = NavTarget(position_mod.POS, position_mod.POS, target_pos_ned_m, target_vel_ned_mps,
                                      yaw_rad=self.yaw_target)
         self.recovery_point = self.launch.point if self.launch.phase is LaunchPhase.RECOVERING else None
-        self._idle_since_us = None
+        self.idle_since_us = None
 
     def _idle_on_ground(self) -> tuple[float, ...]:
         self.cascade.reset()
         self.yaw_target = euler_from_quat(self.state.q_wxyz)[2]
-        if self._idle_since_us is None:
-            self._idle_since_us = self.now_us
+        if self.idle_since_us is None:
+            self.idle_since_us = self.now_us
         delay_s = self.params.get("DISARM_DELAY")
-        if delay_s > 0 and (self.now_us - self._idle_since_us) * 1e-6 >= delay_s:
-            self._disarm("Auto disarmed: landed and idle")
+        if delay_s > 0 and (self.now_us - self.idle_since_us) * 1e-6 >= delay_s:
+            self.stop_motors("Auto disarmed: landed and idle")
             return IDLE
         spin = self.params.get("MOT_SPIN_ARM")
         return (spin, spin, spin, spin)
@@ -435,7 +472,7 @@ class Autopilot(Commander):
         # 1: RTL or land; 2: land; 3: SmartRTL or RTL or land; 4: brake or land; 5: SmartRTL or land
         # (no SmartRTL here: 3 becomes RTL, 5 LAND).
         mode = {1: ModeId.RTL, 2: ModeId.LAND, 3: ModeId.RTL, 4: ModeId.BRAKE, 5: ModeId.LAND}[action]
-        self._apply_failsafe(FailsafeAction(f"Fence breached: {names}, {mode.name}", Severity.CRITICAL, mode,
+        self.apply_failsafe(FailsafeAction(f"Fence breached: {names}, {mode.name}", Severity.CRITICAL, mode,
                                             ModeId.LAND if mode is not ModeId.LAND else None))
 
     def _check_estimate(self) -> None:
@@ -463,7 +500,7 @@ class Autopilot(Commander):
             self.status("EKF variance: position estimate lost", Severity.CRITICAL)
             return
         mode = ModeId.ALT_HOLD if action == 2 else ModeId.LAND
-        self._apply_failsafe(FailsafeAction(f"EKF failsafe: position estimate lost, {mode.name}",
+        self.apply_failsafe(FailsafeAction(f"EKF failsafe: position estimate lost, {mode.name}",
                                             Severity.CRITICAL, mode))
 
     def _detect_landing(self) -> None:
@@ -473,8 +510,8 @@ class Autopilot(Commander):
         change = self.land_detector.update(self.now_us, -s.pos_ned_m[2], speed, self.cascade.last_collective_n,
                                            self.model.weight_n, s.landed)
         if change is Change.TOUCHDOWN:
-            self._liftoff = False
-            self._idle_since_us = self.now_us
+            self.liftoff = False
+            self.idle_since_us = self.now_us
             # A deliberate landing (LAND, RTL, a mission's) ends disarmed, as in ArduCopter.
-            if self._call_mode(lambda ctx: self.mode.on_touchdown(ctx)) and self.armed:
-                self._disarm("Landed: disarming")
+            if self.call_mode(lambda ctx: self.mode.on_touchdown(ctx)) and self.armed:
+                self.stop_motors("Landed: disarming")

@@ -13,6 +13,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from sitl.autopilot.outcome import ACCEPTED, Outcome, Result, denied
 from sitl.core.frames import Vec3
 
 TWO_PI = 2.0 * math.pi
@@ -50,8 +51,13 @@ class YawControl:
         return self.goal is not None or self.roi_ned_m is not None
 
     def condition_yaw(self, angle_deg: float, rate_dps: float, direction: int, relative: bool,
-                      current_rad: float) -> None:
-        """CONDITION_YAW's parameters (checked by the caller)."""
+                      current_rad: float) -> Outcome:
+        """MAV_CMD_CONDITION_YAW: turn to a heading (GUIDED and AUTO steer by it); FAILED out of range,
+        as ArduCopter answers."""
+        if not (math.isfinite(angle_deg) and 0.0 <= angle_deg <= 360.0 and math.isfinite(rate_dps)
+                and rate_dps >= 0.0):
+            return Outcome(Result.FAILED, f"CONDITION_YAW: angle {angle_deg} deg or rate {rate_dps} deg/s "
+                                          "out of range")
         turn = math.radians(angle_deg)
         if relative:
             heading = current_rad + (turn if direction >= 0 else -turn)
@@ -60,12 +66,17 @@ class YawControl:
         rate = math.radians(rate_dps) if rate_dps > 0 else None
         self.goal = HeadingGoal(wrap_pi(heading), rate, 1 if direction > 0 else -1 if direction < 0 else 0)
         self.roi_ned_m = None
+        return ACCEPTED
 
-    def set_roi(self, point_ned_m: Vec3 | None) -> None:
-        """Look at ``point_ned_m`` (None: stop looking)."""
+    def set_roi(self, point_ned_m: Vec3 | None) -> Outcome:
+        """DO_SET_ROI_LOCATION: look at ``point_ned_m`` (NED from the origin); None (DO_SET_ROI_NONE):
+        stop looking."""
+        if point_ned_m is not None and not all(math.isfinite(c) for c in point_ned_m):
+            return denied("region of interest is not finite")
         self.roi_ned_m = point_ned_m
         if point_ned_m is not None:
             self.goal = None
+        return ACCEPTED
 
     def steer(self, yaw_rad: float, pos_ned_m: Vec3, dt_s: float, max_rate_radps: float) -> float:
         """The heading target after ``dt_s``, moved toward the goal or the region of interest."""

@@ -209,8 +209,9 @@ class MissionPort:
     """The mission (flown by the autopilot), the fence and the rally points."""
 
     def __init__(self, sim: "Simulation") -> None:
-        assert sim.autopilot is not None
+        assert sim.autopilot is not None and sim.commands is not None
         self._ap = sim.autopilot
+        self._commands = sim.commands
         self._stores: dict[int, list[MissionItem]] = {FENCE: [], RALLY: []}
         self._hooks: list[Callable[[int], None]] = []
 
@@ -227,13 +228,13 @@ class MissionPort:
     def commit(self, mission_type: int, items: list[MissionItem]) -> None:
         """Replace one type's items (a completed upload, or a clear); the autopilot flies all three."""
         if mission_type == MISSION:
-            self._ap.load_mission(list(items))
+            self._commands.load_mission(list(items))
         else:
             self._stores[mission_type] = list(items)
             if mission_type == FENCE:
-                self._ap.load_fence(list(items))
+                self._commands.load_fence(list(items))
             elif mission_type == RALLY:
-                self._ap.load_rally(list(items))
+                self._commands.load_rally(list(items))
         for hook in self._hooks:
             hook(mission_type)
 
@@ -242,7 +243,7 @@ class MissionPort:
         return self._ap.mission.current_seq
 
     def set_current(self, seq: int) -> Outcome:
-        return self._ap.set_mission_current(seq)
+        return self._commands.set_mission_current(seq)
 
     def home(self) -> GeoPoint:
         """Home, for the seq-0 slot of a download."""
@@ -308,6 +309,6 @@ class VehiclePorts:
     @classmethod
     def of(cls, sim: "Simulation") -> "VehiclePorts":
         """The ports of ``sim``, which must have an autopilot (a MAVLink vehicle flies itself)."""
-        if sim.autopilot is None:
+        if sim.autopilot is None or sim.commands is None:
             raise ValueError("a MAVLink vehicle needs a simulation with an autopilot")
-        return cls(VehicleView(sim), sim.autopilot, MissionPort(sim), sim.params, LaunchPort(sim), sim.events)
+        return cls(VehicleView(sim), sim.commands, MissionPort(sim), sim.params, LaunchPort(sim), sim.events)

@@ -22,6 +22,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from sitl.autopilot.commander import Commander
 from sitl.autopilot.autopilot import ALIASES as AUTOPILOT_ALIASES
 from sitl.autopilot.autopilot import Autopilot
 from sitl.autopilot.events import (
@@ -157,6 +158,8 @@ class Simulation:
         self.world = World(self.sim_params, vehicle, self.rng)
         self.sensors = SensorSuite(self.sim_params, LocalFrame(home), self.rng)
         self.autopilot: Autopilot | None = Autopilot(vehicle, home, self.events) if autopilot else None
+        #: the autopilot's command entry points (arm, set_mode, takeoff, ...); None without an autopilot
+        self.commands: Commander | None = Commander(self.autopilot) if self.autopilot is not None else None
         owners = [("launcher", self.launcher.params), ("simulator", self.sim_params)]
         if self.autopilot is not None:
             owners.insert(0, ("autopilot", self.autopilot.params))

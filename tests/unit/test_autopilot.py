@@ -34,8 +34,7 @@ def hover(default_vehicle):
 
 def test_takeoff_to_50m_overshoot_and_hover(default_vehicle):
     sim = Simulation(default_vehicle)
-    ap = sim.autopilot
-    assert ap.set_mode(ModeId.GUIDED).ok and ap.arm().ok and ap.takeoff(50.0).ok
+    assert sim.commands.set_mode(ModeId.GUIDED).ok and sim.commands.arm().ok and sim.commands.takeoff(50.0).ok
     peak = 0.0
     assert sim.run_until(lambda s: s.state.altitude_m > 49.0, 60.0)
     for _ in range(150):  # 15 s after reaching 49 m: the overshoot, if any, is over
@@ -71,9 +70,9 @@ def _square_mission(ap, side_m=40.0, alt_m=50.0, repeat=0):
 
 def _fly_mission(sim, items, timeout_s=600.0):
     ap = sim.autopilot
-    ap.load_mission(items)
-    assert ap.set_mode(ModeId.GUIDED).ok and ap.arm().ok
-    assert ap.start_mission().ok and ap.mode_id is ModeId.AUTO
+    sim.commands.load_mission(items)
+    assert sim.commands.set_mode(ModeId.GUIDED).ok and sim.commands.arm().ok
+    assert sim.commands.start_mission().ok and ap.mode_id is ModeId.AUTO
     events = []
     done = sim.run_until(lambda s: (events.extend(s.drain_events()) or not s.autopilot.armed), timeout_s)
     events.extend(sim.drain_events())
@@ -160,12 +159,11 @@ def test_launch_interlocks_refuse_with_reasons(default_vehicle):
     ground = Simulation(default_vehicle)
     out = ground.launch(60.0)
     assert out.refusal.code == "disarmed" and ground.rocket_loaded
-    ap = ground.autopilot
-    ap.set_mode(ModeId.GUIDED)
-    ap.arm()
+    ground.commands.set_mode(ModeId.GUIDED)
+    ground.commands.arm()
     out = ground.launch(60.0)
     assert out.refusal.code == "on_ground" and "ground" in out.refusal.reason
-    ap.takeoff(5.0)
+    ground.commands.takeoff(5.0)
     ground.run_until(lambda s: abs(s.state.altitude_m - 5.0) < 0.1, 30.0)
     before = ground.state
     out = ground.launch(60.0)
@@ -179,7 +177,7 @@ def test_launch_refused_without_rocket_and_in_rtl(hover):
     hover.run_until(lambda s: s.launch_monitor.report.complete, 30.0)
     assert hover.launch(60.0).refusal.code == "no_rocket"
     hover.reset()
-    assert hover.rocket_loaded and hover.autopilot.set_mode(ModeId.RTL).ok
+    assert hover.rocket_loaded and hover.commands.set_mode(ModeId.RTL).ok
     out = hover.launch(60.0)
     assert out.refusal.code == "mode" and "RTL" in out.refusal.reason
 
@@ -187,19 +185,19 @@ def test_launch_refused_without_rocket_and_in_rtl(hover):
 def test_gcs_loss_triggers_rtl(hover):
     ap = hover.autopilot
     ap.params.set("FS_GCS_ENABLE", 1)   # the default vehicle file's (ArduCopter's default is off)
-    ap.on_gcs_heartbeat(hover.t_us)
+    hover.commands.on_gcs_heartbeat(hover.t_us)
     hover.run_for(3.0)
-    ap.check_gcs(hover.t_us)
+    hover.commands.check_gcs(hover.t_us)
     assert ap.mode_id is ModeId.GUIDED
     hover.run_for(3.0)
-    ap.check_gcs(hover.t_us)
+    hover.commands.check_gcs(hover.t_us)
     assert ap.mode_id is ModeId.RTL and ap.gcs_failsafe
     assert any("GCS lost" in t for t in _texts(hover.drain_events()))
 
 
 def test_no_gcs_ever_seen_means_no_failsafe(hover):
     hover.run_for(10.0)
-    hover.autopilot.check_gcs(hover.t_us)
+    hover.commands.check_gcs(hover.t_us)
     assert hover.autopilot.mode_id is ModeId.GUIDED
 
 
@@ -222,7 +220,7 @@ def test_battery_sags_under_load(default_vehicle):
 
 @pytest.mark.parametrize("mode", [ModeId.LOITER, ModeId.POSHOLD, ModeId.BRAKE, ModeId.ALT_HOLD])
 def test_holding_modes_hold_with_neutral_sticks(hover, mode):
-    assert hover.autopilot.set_mode(mode).ok
+    assert hover.commands.set_mode(mode).ok
     hover.run_for(5.0)
     assert abs(hover.state.altitude_m - 50.0) < 0.2
     if mode is not ModeId.ALT_HOLD:
@@ -230,13 +228,13 @@ def test_holding_modes_hold_with_neutral_sticks(hover, mode):
 
 
 def test_stabilize_with_neutral_sticks_stays_level(hover):
-    assert hover.autopilot.set_mode(ModeId.STABILIZE).ok
+    assert hover.commands.set_mode(ModeId.STABILIZE).ok
     hover.run_for(3.0)
     assert _tilt_deg(hover) < 1.0 and abs(hover.state.vel_ned_mps[2]) < 1.0
 
 
 def test_land_mode_lands_and_disarms(hover):
-    assert hover.autopilot.set_mode(ModeId.LAND).ok
+    assert hover.commands.set_mode(ModeId.LAND).ok
     assert hover.run_until(lambda s: not s.autopilot.armed, 200.0)
     assert hover.state.landed and hover.last_touchdown.speed_mps < 1.0
 
@@ -245,11 +243,11 @@ def test_arming_checks(default_vehicle):
     sim = Simulation(default_vehicle)
     ap = sim.autopilot
     for mode in (ModeId.AUTO, ModeId.RTL, ModeId.LAND):
-        ap.mode = ap._modes[mode]
-        out = ap.arm()
+        ap.mode = ap.modes[mode]
+        out = sim.commands.arm()
         assert out.result is Result.FAILED and "not armable" in out.reason
-    ap.set_mode(ModeId.GUIDED)
-    assert ap.arm().ok and ap.arm().ok  # idempotent
+    sim.commands.set_mode(ModeId.GUIDED)
+    assert sim.commands.arm().ok and sim.commands.arm().ok  # idempotent
     sim.run_for(11.0)  # DISARM_DELAY: armed, landed and idle for 10 s
     assert not ap.armed
     assert any("Auto disarmed" in t for t in _texts(sim.drain_events()))
@@ -257,13 +255,12 @@ def test_arming_checks(default_vehicle):
 
 def test_disarm_in_flight_needs_force(hover):
     ap = hover.autopilot
-    assert ap.disarm().result is Result.FAILED and ap.armed   # ArduCopter's answer, measured
-    assert ap.disarm(force=True).ok and not ap.armed
+    assert hover.commands.disarm().result is Result.FAILED and ap.armed   # ArduCopter's answer, measured
+    assert hover.commands.disarm(force=True).ok and not ap.armed
 
 
 def test_guided_goto_flies_a_straight_line(hover):
-    ap = hover.autopilot
-    assert ap.goto((30.0, 40.0, -60.0)).ok
+    assert hover.commands.goto((30.0, 40.0, -60.0)).ok
     worst = 0.0
     for _ in range(300):
         hover.run_for(0.1)
@@ -299,14 +296,13 @@ def test_vehicle_param_overrides_apply_and_bad_ones_fail(default_vehicle):
 
 def test_rtl_climbs_to_rtl_alt_before_returning(default_vehicle):
     sim = Simulation(default_vehicle)
-    ap = sim.autopilot
-    ap.set_mode(ModeId.GUIDED)
-    ap.arm()
-    ap.takeoff(5.0)
+    sim.commands.set_mode(ModeId.GUIDED)
+    sim.commands.arm()
+    sim.commands.takeoff(5.0)
     sim.run_until(lambda s: abs(s.state.altitude_m - 5.0) < 0.2, 30.0)
-    ap.goto((30.0, 0.0, -5.0))
+    sim.commands.goto((30.0, 0.0, -5.0))
     sim.run_until(lambda s: s.autopilot.distance_to((30.0, 0.0, -5.0)) < 0.3, 60.0)
-    assert ap.set_mode(ModeId.RTL).ok
+    assert sim.commands.set_mode(ModeId.RTL).ok
     # It climbs to RTL_ALT (15 m) over the spot before heading home.
     sim.run_until(lambda s: s.state.altitude_m > 14.5, 30.0)
     assert sim.state.pos_ned_m[0] > 29.0

@@ -15,7 +15,7 @@ from sitl.runtime.simulation import Simulation
 def _takeoff(default_vehicle, alt=20.0, **params):
     sim = Simulation(default_vehicle, param_overrides=params or None)
     ap = sim.autopilot
-    assert ap.set_mode(ModeId.GUIDED).ok and ap.arm().ok and ap.takeoff(alt).ok
+    assert sim.commands.set_mode(ModeId.GUIDED).ok and sim.commands.arm().ok and sim.commands.takeoff(alt).ok
     sim.run_for(alt / 2.0 + 5.0)
     return sim, ap
 
@@ -23,7 +23,7 @@ def _takeoff(default_vehicle, alt=20.0, **params):
 def test_max_altitude_breach_takes_rtl_and_says_so(default_vehicle):
     sim, ap = _takeoff(default_vehicle, 15.0, FENCE_ENABLE=1, FENCE_ALT_MAX=25.0)
     assert ap.fence.state.breaches == Breach.NONE
-    assert ap.goto((0.0, 0.0, -40.0)).ok
+    assert sim.commands.goto((0.0, 0.0, -40.0)).ok
     sim.run_until(lambda s: s.autopilot.mode_id is ModeId.RTL, 30.0)
     assert ap.mode_id is ModeId.RTL and -sim.state.pos_ned_m[2] < 28.0  # caught just above 25 m
     texts = [e.text for e in sim.drain_events() if hasattr(e, "text")]
@@ -33,12 +33,12 @@ def test_max_altitude_breach_takes_rtl_and_says_so(default_vehicle):
 
 def test_circle_fence_lands_with_action_2_and_blocks_arming_outside(default_vehicle):
     sim, ap = _takeoff(default_vehicle, 10.0, FENCE_ENABLE=1, FENCE_RADIUS=30.0, FENCE_ACTION=2, FENCE_TYPE=2)
-    assert ap.goto((60.0, 0.0, -10.0)).ok
+    assert sim.commands.goto((60.0, 0.0, -10.0)).ok
     sim.run_until(lambda s: s.autopilot.mode_id is ModeId.LAND, 60.0)
     assert ap.mode_id is ModeId.LAND and 28.0 < sim.state.pos_ned_m[0] < 40.0
     sim.run_until(lambda s: not s.autopilot.armed, 60.0)
-    assert ap.set_mode(ModeId.GUIDED).ok
-    out = ap.arm()
+    assert sim.commands.set_mode(ModeId.GUIDED).ok
+    out = sim.commands.arm()
     assert not out.ok and "outside the fence" in out.reason
 
 
@@ -47,16 +47,16 @@ def test_an_uploaded_exclusion_polygon_is_a_fence(default_vehicle):
     local = ap.local
     square = [local.ned_to_geodetic(p) for p in ((20, -10, 0), (40, -10, 0), (40, 10, 0), (20, 10, 0))]
     items = [MissionItem(i, 5, 5002, 4, x=g.lat_deg, y=g.lon_deg) for i, g in enumerate(square)]
-    ap.load_fence(items)
+    sim.commands.load_fence(items)
     assert ap.fence.present() == 4
-    assert ap.goto((50.0, 0.0, -10.0)).ok  # through the excluded square
+    assert sim.commands.goto((50.0, 0.0, -10.0)).ok  # through the excluded square
     sim.run_until(lambda s: s.autopilot.mode_id is ModeId.RTL, 40.0)
     assert ap.mode_id is ModeId.RTL and 18.0 < sim.state.pos_ned_m[0] < 26.0
 
 
 def test_fence_off_or_report_only_changes_nothing(default_vehicle):
     sim, ap = _takeoff(default_vehicle, 10.0, FENCE_ENABLE=1, FENCE_ACTION=0, FENCE_ALT_MAX=15.0)
-    assert ap.goto((0.0, 0.0, -20.0)).ok
+    assert sim.commands.goto((0.0, 0.0, -20.0)).ok
     sim.run_for(15.0)
     assert ap.mode_id is ModeId.GUIDED and ap.fence.state.breaches & Breach.ALT_MAX
 
@@ -64,10 +64,10 @@ def test_fence_off_or_report_only_changes_nothing(default_vehicle):
 def test_rtl_goes_to_the_nearest_rally_point_when_closer_than_home(default_vehicle):
     sim, ap = _takeoff(default_vehicle, 10.0)
     rally = ap.local.ned_to_geodetic((100.0, 0.0, 0.0))
-    ap.load_rally([MissionItem(0, 3, 5100, x=rally.lat_deg, y=rally.lon_deg, z=20.0)])
-    assert ap.goto((90.0, 0.0, -10.0)).ok
+    sim.commands.load_rally([MissionItem(0, 3, 5100, x=rally.lat_deg, y=rally.lon_deg, z=20.0)])
+    assert sim.commands.goto((90.0, 0.0, -10.0)).ok
     sim.run_for(30.0)
-    assert ap.set_mode(ModeId.RTL).ok
+    assert sim.commands.set_mode(ModeId.RTL).ok
     sim.run_until(lambda s: not s.autopilot.armed, 120.0)
     assert math.hypot(sim.state.pos_ned_m[0] - 100.0, sim.state.pos_ned_m[1]) < 1.0  # landed at the rally point
     # Beyond RALLY_LIMIT_KM it would have gone home instead.
@@ -77,26 +77,26 @@ def test_rtl_goes_to_the_nearest_rally_point_when_closer_than_home(default_vehic
 def test_rc_override_maps_channels_and_times_out(default_vehicle):
     sim = Simulation(default_vehicle, scenario="hover50")
     ap = sim.autopilot
-    assert ap.set_mode(ModeId.LOITER).ok
-    ap.rc_override([1500, 1000, 1500, 1700] + [65535] * 4 + [0] * 10, 0)
+    assert sim.commands.set_mode(ModeId.LOITER).ok
+    sim.commands.rc_override([1500, 1000, 1500, 1700] + [65535] * 4 + [0] * 10, 0)
     p = ap.pilot
     assert p.pitch == pytest.approx(-1.0) and p.yaw == pytest.approx(0.4) and p.throttle == pytest.approx(0.5)
     sim.run_for(2.0)
     assert math.hypot(*sim.state.vel_ned_mps[:2]) > 3.0  # full forward stick (turning: 0.4 of PILOT_Y_RATE)
-    ap.check_rc(2_900_000)
+    sim.commands.check_rc(2_900_000)
     assert ap.pilot.pitch == pytest.approx(-1.0)  # RC_OVERRIDE_TIME (3 s) not yet up
-    ap.check_rc(3_100_000)
+    sim.commands.check_rc(3_100_000)
     assert ap.pilot.pitch == 0.0 and ap.rc.channels_us()[1] == 1500
-    ap.rc_override([0, 0, 1900, 0] + [65535] * 14, 4_000_000)
+    sim.commands.rc_override([0, 0, 1900, 0] + [65535] * 14, 4_000_000)
     assert ap.pilot.throttle == pytest.approx(0.9)
-    ap.rc_override([65535, 65535, 0, 65535] + [65535] * 14, 4_100_000)  # 0 releases, 65535 leaves as is
+    sim.commands.rc_override([65535, 65535, 0, 65535] + [65535] * 14, 4_100_000)  # 0 releases, 65535 leaves as is
     assert ap.pilot.throttle == pytest.approx(0.5)
 
 
 def test_manual_control_follows_arducopter_scaling(default_vehicle):
     sim = Simulation(default_vehicle)
     ap = sim.autopilot
-    ap.manual_control(1000, -500, 250, 0, 0)
+    sim.commands.manual_control(1000, -500, 250, 0, 0)
     ch = ap.rc.channels_us()
     assert ch[:4] == [1250, 1000, 1250, 1500]  # roll 1250, pitch forward = low PWM, throttle 25 %
     assert ap.pilot.pitch == pytest.approx(-1.0) and ap.pilot.roll == pytest.approx(-0.5)

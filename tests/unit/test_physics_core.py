@@ -201,12 +201,11 @@ def test_batched_plain_steps_fly_exactly_the_step_by_step_trajectory(default_veh
         sim = Simulation(default_vehicle, scenario="ground", seed=5)
         if not batched:
             monkeypatch.setattr(sim, "_plain_steps_due", lambda limit: 0)
-        ap = sim.autopilot
-        assert ap.set_mode(ModeId.GUIDED).ok and ap.arm().ok and ap.takeoff(20.0).ok
+        assert sim.commands.set_mode(ModeId.GUIDED).ok and sim.commands.arm().ok and sim.commands.takeoff(20.0).ok
         sim.step(15000)
         assert sim.launch(70.0).accepted
         sim.step(8000)
-        assert ap.set_mode(ModeId.LAND).ok
+        assert sim.commands.set_mode(ModeId.LAND).ok
         sim.step(30000)
         return sim
     a, b = fly(True), fly(False)

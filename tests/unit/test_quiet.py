@@ -107,10 +107,10 @@ def test_a_guided_line_and_a_landing_are_the_same_floats():
     sims = _pair(params={"SIM_WIND_SPD": 4.0, "SIM_WIND_DIR": 10.0, "SIM_WIND_TURB": 0.5})
 
     def goto(sim: Simulation) -> None:
-        assert sim.autopilot.goto((20.0, -10.0, -45.0)).ok
+        assert sim.commands.goto((20.0, -10.0, -45.0)).ok
 
     def land(sim: Simulation) -> None:
-        assert sim.autopilot.set_mode(ModeId.LAND).ok
+        assert sim.commands.set_mode(ModeId.LAND).ok
 
     used = _fly_both(sims, 14.0, at={300: goto, 9000: land})
     ref = sims[0]
@@ -129,7 +129,7 @@ def test_why_not_names_what_keeps_a_tick_in_python():
     assert sim.t_us == 303_000 and quiet.why_not(sim) is None  # between the 5 Hz GPS and the 10 Hz checks
     to_tick(400_000)
     assert sim.t_us == 400_000 and quiet.why_not(sim) == "a GPS solution or a 10 Hz check is due"
-    assert sim.autopilot.set_mode(ModeId.LOITER).ok
+    assert sim.commands.set_mode(ModeId.LOITER).ok
     assert quiet.why_not(sim) == "mode LOITER"
     sim.batch_ticks = False
     assert quiet.why_not(sim) == "off"
