@@ -47,7 +47,7 @@ from sitl.autopilot.events import EventQueue, Severity
 from sitl.autopilot.failsafe import FailsafeAction, Failsafes
 from sitl.autopilot.fence import Breach, Fence
 from sitl.autopilot.land_detector import Change, LandDetector
-from sitl.autopilot.launch_sequence import LaunchPhase, LaunchSequencer, tilt_deg
+from sitl.autopilot.launch_sequence import FAIL_ACTIONS, LaunchPhase, LaunchSequencer, tilt_deg
 from sitl.autopilot.mission import executor as mission_executor
 from sitl.autopilot.mission.executor import MissionExecutor
 from sitl.autopilot.modes import MODE_CLASSES, FlightMode, ModeId
@@ -244,7 +244,7 @@ class Autopilot:
         c.yaw_target_rad = self.yaw_target
         c.nav_speed_mps = self.nav_speed_mps
         c.recovery_point_ned_m = self.recovery_point
-        c.launch_busy = self.pending_launch is not None or self.launch.active
+        c.launch_busy = self.pending_launch is not None or self.launch.active or self.launch.awaiting_departure
         return c
 
     def call_mode(self, fn):
@@ -335,6 +335,21 @@ class Autopilot:
         return self.launch.interlocks(self.armed, self.landed, self.altitude_above_home(),
                                       self.params.get("LNCH_MIN_ALT"), self.mode_id)
 
+    def ignition(self, t_us: int) -> None:
+        """The igniter fired: the launcher should report the rocket gone (:meth:`begin_launch`) within
+        ``LNCH_TIMEOUT``, or the launch has failed (a misfire, or a hang-fire so far)."""
+        self.launch.ignite(t_us)
+
+    def launch_failed(self, reason: str) -> None:
+        """A launch failed or was refused: say so and take ``LNCH_FAIL_ACT`` (0: carry on)."""
+        action = FAIL_ACTIONS.get(self.params.get_int("LNCH_FAIL_ACT"))
+        if action is None or not self.armed or self.landed:
+            self.status(f"Launch failed: {reason}", Severity.WARNING)
+            return
+        self.status(f"Launch failed: {reason}; {action.name}", Severity.CRITICAL)
+        if self.change_mode(action) is not None and action is not ModeId.LAND:
+            self.change_mode(ModeId.LAND)
+
     def begin_launch(self, t_us: int, point: Vec3, open_loop_us: int,
                      jump: tuple[VehicleState, VehicleState] | None = None) -> None:
         """The rocket left: 4 kg from now on; recover to ``point`` after the window.
@@ -384,6 +399,8 @@ class Autopilot:
         if t_us >= self._next_fence_check_us:
             self._next_fence_check_us = t_us + FENCE_CHECK_US
             self._check_fence()
+        if self.launch.departure_overdue(t_us, self.params.get("LNCH_TIMEOUT")):
+            self.launch_failed(f"the rocket did not leave {self.params.get('LNCH_TIMEOUT'):g} s after ignition")
         if self.launch.active and self.launch.update(t_us, state.pos_ned_m, state.vel_ned_mps, state.q_wxyz,
                                                       self.landed):
             self.status(f"Launch: recovered in {self.launch.recovery_time_s:.2f} s")

@@ -192,6 +192,23 @@ class Fence:
             out[Breach.ALT_MIN] = alt - p.get("FENCE_ALT_MIN")
         return out
 
+    def horizontal_margin_m(self, north_m: float, east_m: float, home_ned_m: Vec3) -> tuple[float, str] | None:
+        """A ground point's least signed distance (m, positive inside) to the horizontal fences FENCE_TYPE
+        declares (the circle, the uploaded zones; FENCE_ENABLE aside), and what limits it: "the fence"
+        or "an exclusion zone".  None: no horizontal fence is declared."""
+        t = self.present()
+        out: list[tuple[float, str]] = []
+        if t & TYPE_CIRCLE:
+            out.append((self.params.get("FENCE_RADIUS") - math.hypot(north_m - home_ned_m[0], east_m - home_ned_m[1]),
+                        "the fence"))
+        if t & TYPE_POLYGON:
+            inc = [z.signed_distance_m(north_m, east_m) for z in self.state.zones if z.inclusion]
+            if inc:
+                out.append((max(inc), "the fence"))
+            out += [(-z.signed_distance_m(north_m, east_m), "an exclusion zone")
+                    for z in self.state.zones if not z.inclusion]
+        return min(out) if out else None
+
     def outside(self, pos_ned_m: Vec3, home_ned_m: Vec3) -> Breach:
         """The fences the position is outside of (ignoring FENCE_ENABLE)."""
         out = Breach.NONE

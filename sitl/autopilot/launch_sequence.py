@@ -29,14 +29,20 @@ from typing import Any
 
 from sitl.autopilot.modes import LAUNCH_MODES, ModeId
 from sitl.core.frames import Quat, Vec3
-from sitl.core.params import ParamDef
+from sitl.core.params import INT8, ParamDef
 from sitl.core.wire import unset
 from sitl.physics import recoil
 from sitl.physics.launch_physics import Refusal
 
 PARAMS = (
     ParamDef("LNCH_MIN_ALT", 10.0, 0.0, 1000.0, "m", "Lowest height above home a launch is allowed at"),
+    ParamDef("LNCH_TIMEOUT", 2.0, 0.1, 60.0, "s", "The rocket must leave this long after ignition, or LNCH_FAIL_ACT"),
+    ParamDef("LNCH_FAIL_ACT", 0, 0, 3, "", "A launch that failed or was refused in a mission: 0 continue, "
+             "1 hold (LOITER), 2 RTL, 3 LAND", ptype=INT8),
 )
+
+#: LNCH_FAIL_ACT's values: the mode each one switches to (0: none, the mission goes on).
+FAIL_ACTIONS: dict[int, ModeId | None] = {0: None, 1: ModeId.LOITER, 2: ModeId.RTL, 3: ModeId.LAND}
 
 RECOVERY_RADIUS_M = 1.0
 RECOVERY_ALT_M = 0.5
@@ -85,6 +91,25 @@ class LaunchSequencer:
         #: when the vehicle last came within the recovery bounds (µs; None: outside them)
         self.inside_since_us: int | None = None
         self.recovery_time_s: float | None = None
+        #: the igniter fired at this time (µs) and the launcher has not yet reported the rocket gone
+        #: (None: no ignition pending)
+        self.ignition_us: int | None = None
+
+    @property
+    def awaiting_departure(self) -> bool:
+        """Ignition commanded, the rocket still in the launcher (a misfire or a hang-fire, so far)."""
+        return self.ignition_us is not None
+
+    def ignite(self, t_us: int) -> None:
+        """The igniter fired at ``t_us``: the rocket should leave now (:meth:`begin` says it did)."""
+        self.ignition_us = t_us
+
+    def departure_overdue(self, t_us: int, timeout_s: float) -> bool:
+        """True once, ``timeout_s`` after an ignition the rocket did not follow (then no longer awaited)."""
+        if self.ignition_us is None or (t_us - self.ignition_us) * 1e-6 < timeout_s:
+            return False
+        self.ignition_us = None
+        return True
 
     def interlocks(self, armed: bool, landed: bool, altitude_m: float, min_alt_m: float,
                    mode: ModeId) -> Refusal | None:
@@ -95,6 +120,8 @@ class LaunchSequencer:
             return Refusal("on_ground", "vehicle is on the ground", True)
         if self.phase in (LaunchPhase.OPEN_LOOP, LaunchPhase.RECOVERING):
             return Refusal("busy", "a launch is still in progress (recovering)", True)
+        if self.ignition_us is not None:
+            return Refusal("busy", "ignition in progress: waiting for the rocket to leave", True)
         if mode not in LAUNCH_MODES:
             allowed = ", ".join(m.name for m in sorted(LAUNCH_MODES))
             return Refusal("mode", f"launch not allowed in {mode.name} (allowed: {allowed})", True)
@@ -105,6 +132,7 @@ class LaunchSequencer:
 
     def begin(self, t_us: int, point: Vec3, open_loop_us: int, tilt0_deg: float = 0.0) -> None:
         """The rocket has left at ``t_us``; ``point`` is where to return to, ``tilt0_deg`` the tilt before."""
+        self.ignition_us = None
         self.t_launch_us = t_us
         self.point = point
         self.tilt0_deg = tilt0_deg

@@ -39,6 +39,7 @@ from sitl.mavlink.services.service import (
 from sitl.mavlink.services.command import CommandService
 from sitl.mavlink.services.event_messages import EventService
 from sitl.mavlink.services.ftp import FtpService, VirtualFiles
+from sitl.mavlink.services.impact_messages import ImpactService
 from sitl.mavlink.services.setpoints import GuidedService
 from sitl.mavlink.services.heartbeat import HeartbeatService
 from sitl.mavlink.services.misc import MiscService
@@ -102,12 +103,13 @@ class MavlinkVehicle:
         self.missions = MissionService()
         self.events = EventService()
         self.rocket = RocketService()
+        self.impact = ImpactService()
         self.misc = MiscService()
         self.guided = GuidedService()
         self.ftp = FtpService(VirtualFiles(files))
         #: every service, in tick order: the heartbeat first, the telemetry streams last
         self.services: list[Service] = [self.heartbeat, self.commands, self.params, self.missions, self.guided,
-                                        self.events, self.rocket, self.misc, self.ftp, self.telemetry]
+                                        self.events, self.rocket, self.impact, self.misc, self.ftp, self.telemetry]
         self._ticking = [s for s in self.services if type(s).tick is not Service.tick]
         self._handlers: dict[str, list[Callable[[Inbound, Context], list[Out]]]] = {}
         for svc in self.services:
@@ -218,9 +220,9 @@ class MavlinkVehicle:
 
     def next_due_us(self) -> int | None:
         """When (simulated µs) the streams next need a flush; a run loop wakes for it."""
-        due = self.telemetry.next_due_us()
-        rocket = self.rocket.next_due_us()
-        return due if rocket is None else rocket if due is None else min(due, rocket)
+        dues = [d for d in (self.telemetry.next_due_us(), self.rocket.next_due_us(), self.impact.next_due_us())
+                if d is not None]
+        return min(dues) if dues else None
 
     def sockets(self) -> list[Any]:
         """What a run loop can ``select`` on: the links' transports that have a socket."""

@@ -59,6 +59,7 @@ CLIENT_READS: dict[str, tuple[str, ...]] = {
 KEPT: tuple[Kept, ...] = (
     # --- on purpose: our own features -----------------------------------------------------------
     Kept("params", "LNCH_*", (OURS,), "the launcher's parameters: ArduCopter has no launcher"),
+    Kept("params", "SIM_LNCH_*", (OURS,), "the simulated launch faults: ArduPilot's SITL has no launcher"),
     Kept("params", "SIM_GUST_*", (OURS,), "a 1-cosine gust: ArduPilot's SITL has none (its SIM_WIND_* are served "
                                        "under its names and units)"),
     Kept("params", "RTL_ALT_M", (OURS,), "ArduCopter 4.7 renames RTL_ALT (cm) to RTL_ALT_M (m) and MAVSDK 4.1 reads "

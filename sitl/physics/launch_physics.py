@@ -90,3 +90,14 @@ def separate(state: VehicleState, rocket_speed_mps: float | None, settings: Laun
     if model is None:
         raise ValueError(f"unknown recoil model {settings.model!r}")  # check_launch refuses it first
     return model.separate(state, rocket_speed_mps, settings, params, dt_us)
+
+
+def cato_separation(state: VehicleState, impulse_ns: float, params: VehicleParams, dt_us: int) -> Separation:
+    """A CATO: the motor bursts in the launcher.  The rocket's mass leaves as debris and the airframe
+    takes ``impulse_ns`` (N·s) backwards along the launcher's axis at its mount, as an impulsive
+    momentum exchange does (:mod:`.recoil.momentum` with the whole exchange on the launcher; the
+    "rocket" of the returned separation is the debris, which nobody flies)."""
+    m_q, m_r = params.quad_mass_kg, params.rocket.mass_kg
+    # The momentum model's impulse j = v m_r m_q / (m_q + m_r) with a recoil fraction of 1.
+    speed = max(impulse_ns, 1e-9) * (m_q + m_r) / (m_r * m_q)
+    return separate(state, speed, LaunchSettings("momentum", 1.0, 0.0, 0.0), params, dt_us)

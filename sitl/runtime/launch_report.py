@@ -20,6 +20,7 @@ from typing import Any
 from sitl.autopilot import launch_sequence as launch_rules
 from sitl.autopilot.launch_sequence import RECOVERY_HOLD_S, tilt_deg, within_recovery
 from sitl.core.frames import Vec3, euler_from_quat, ned_to_body
+from sitl.physics.impact_prediction import ImpactPrediction
 from sitl.physics.launch_physics import Separation
 from sitl.physics.model import VehicleState
 from sitl.physics.rocket_ballistic import RocketState
@@ -70,6 +71,15 @@ class LaunchReport:
     rocket_max_mach: float | None = None
     tube_exit_s: float | None = None
     tube_peak_thrust_n: float | None = None
+    #: what went wrong with the launch itself (SIM_LNCH_*: "cato", "hang-fire 1.20 s", a crooked or
+    #: slow rocket; "" for a clean one)
+    fault: str = ""
+    #: the impact predicted at ignition from the autopilot's estimate (NE from home, m), its 95 %
+    #: ellipse (semi-major, semi-minor m, bearing of the major axis deg), and where the rocket
+    #: really landed in its standard deviations (inside the ellipse: <= 2.45)
+    predicted_impact_ne_m: tuple[float, float] | None = None
+    predicted_ellipse_m: tuple[float, float, float] | None = None
+    impact_sigma: float | None = None
     complete: bool = False
     notes: list[str] = field(default_factory=list)
 
@@ -91,6 +101,10 @@ class LaunchReport:
                          + (" (crash)" if self.crashed else ""))
         if self.rocket_range_m is not None:
             parts.append(f"rocket range {self.rocket_range_m:.0f} m")
+        if self.impact_sigma is not None:
+            parts.append(f"impact {self.impact_sigma:.1f} sigma from the prediction")
+        if self.fault:
+            parts.append(f"fault: {self.fault}")
         return ", ".join(parts)
 
 
@@ -98,8 +112,10 @@ class LaunchMonitor:
     """Fills a :class:`LaunchReport` from the states after a launch."""
 
     def __init__(self, t_us: int, rocket_speed_mps: float, before: VehicleState,
-                 sep: Separation) -> None:
+                 sep: Separation, prediction: ImpactPrediction | None = None, fault: str = "") -> None:
         self.t0_us = t_us
+        #: the impact predicted at ignition (range safety's), compared with the real one at impact
+        self.prediction = prediction
         self._pitch0 = euler_from_quat(before.q_wxyz)[1]
         self._tilt0 = tilt_deg(before.q_wxyz)
         self._pos0 = before.pos_ned_m
@@ -109,6 +125,10 @@ class LaunchMonitor:
             before.pos_ned_m, before.altitude_m, sep.recoil_velocity_ned_mps,
             ned_to_body(before.q_wxyz, sep.recoil_velocity_ned_mps), sep.quad_speed_mps,
             sep.launcher_impulse_ns, sep.exhaust_impulse_ns, sep.hold_us * 1e-6)
+        self.report.fault = fault
+        if prediction is not None:
+            self.report.predicted_impact_ne_m = prediction.impact_ne_m
+            self.report.predicted_ellipse_m = prediction.axes_m()
         if sep.tube_exit_us:
             self.report.tube_exit_s = sep.tube_exit_us * 1e-6
             self.report.tube_peak_thrust_n = sep.tube_peak_thrust_n
@@ -133,6 +153,8 @@ class LaunchMonitor:
         if rocket is not None and not self._rocket_done and not rocket.in_flight:
             self._rocket_done = True
             r.rocket_impact_ned_m = rocket.pos_ned_m
+            if self.prediction is not None:
+                r.impact_sigma = self.prediction.mahalanobis(rocket.pos_ned_m[0], rocket.pos_ned_m[1])
             r.rocket_flight_time_s = elapsed_s
             r.rocket_range_m = math.hypot(rocket.pos_ned_m[0] - self._pos0[0],
                                           rocket.pos_ned_m[1] - self._pos0[1])

@@ -44,6 +44,13 @@ def launcher_params(launcher: LauncherParams) -> tuple[ParamDef, ...]:
                  ptype=INT16),
         ParamDef("LNCH_RELAY", -1, -1, 5, "", "Relay that fires the launcher when switched on (-1: none)",
                  ptype=INT8),
+        # Range safety (sitl/runtime/range_safety.py): the impact prediction's uncertainties and the check.
+        ParamDef("LNCH_RANGE_CHK", 0, 0, 1, "", "Refuse a launch whose impact ellipse leaves the fence (1: on)",
+                 ptype=INT8),
+        ParamDef("LNCH_WIND_MAX", 0.0, 0.0, 50.0, "m/s", "Range check: refuse a launch above this wind (0: no limit)"),
+        ParamDef("LNCH_PRED_WSD", 1.0, 0.0, 20.0, "m/s", "Impact prediction: 1-sigma wind uncertainty"),
+        ParamDef("LNCH_PRED_VSD", 2.0, 0.0, 50.0, "%", "Impact prediction: 1-sigma rocket speed uncertainty"),
+        ParamDef("LNCH_PRED_PSD", 1.0, 0.0, 30.0, "deg", "Impact prediction: 1-sigma pointing uncertainty"),
     )
 
 

@@ -36,6 +36,7 @@ from sitl.physics.sensors import BaroReading, GpsReading, Readings
 
 if TYPE_CHECKING:
     from sitl.runtime.launch_report import LaunchReport
+    from sitl.physics.impact_prediction import ImpactPrediction
     from sitl.runtime.simulation import LaunchOutcome, Simulation
 
 #: Mission types (MAV_MISSION_TYPE): the mission, the geofence, the rally points.
@@ -287,6 +288,10 @@ class LaunchPort:
     @property
     def rocket(self) -> RocketState | None:
         return self._sim.rocket
+
+    def predict_impact(self) -> "ImpactPrediction | None":
+        """Where a rocket fired now at LNCH_VEL would land (None: no rocket, or no prediction for it)."""
+        return self._sim.predict_impact()
 
     @property
     def report(self) -> "LaunchReport | None":

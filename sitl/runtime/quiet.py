@@ -160,6 +160,8 @@ def why_not(sim: QuietSimulation) -> str | None:
     if guided.velocity is not None:
         return "a velocity setpoint"
     phase = ap.launch.phase
+    if ap.launch.awaiting_departure:
+        return "an ignition the rocket has yet to follow"
     if phase is LaunchPhase.OPEN_LOOP:
         return "a launch's open-loop window"
     if phase is LaunchPhase.RECOVERING:

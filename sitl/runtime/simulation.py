@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any, Callable, Sequence
 
 import numpy as np
@@ -38,14 +38,17 @@ from sitl.core.params import ParamRegistry, ParamStore
 from sitl.physics import atmosphere, kernel
 from sitl.physics.battery import BatteryState, battery_update, rotor_shaft_power_w
 from sitl.physics.energy import Energy, mechanical_energy
+from sitl.physics.impact_prediction import ImpactPrediction, LaunchError, aim
 from sitl.physics.launch_physics import (
     LaunchSettings,
     RecoilForce,
     Refusal,
+    cato_separation,
     check_launch,
     check_launch_request,
     separate,
 )
+from sitl.physics.recoil.recoil_common import split_bodies
 from sitl.physics.model import (
     ExternalWrench,
     QuadModel,
@@ -59,7 +62,8 @@ from sitl.physics.vehicle_params import VehicleParams
 from sitl.physics.recoil import tube as tube_model
 from sitl.physics.rocket_ballistic import RocketState, coast, rocket_step
 from sitl.physics.rocket_flight import RocketBody, free_step
-from sitl.runtime import quiet, sensor_suite
+from sitl.runtime import launch_faults, quiet, range_safety, sensor_suite
+from sitl.runtime.launch_faults import FaultDraw, LaunchFaults
 from sitl.runtime.launch_report import (
     MONITOR_PERIOD_US,
     ROCKET_PERIOD_US,
@@ -91,6 +95,8 @@ class LaunchOutcome:
     accepted: bool
     refusal: Refusal | None = None
     report: LaunchReport | None = None
+    #: what went wrong at ignition (SIM_LNCH_*: "misfire", "hang-fire", "cato", errors); "" for nothing
+    fault: str = ""
 
     @property
     def reason(self) -> str:
@@ -154,9 +160,11 @@ class Simulation:
         self.rng = np.random.default_rng(self.seed)
         self.launcher = Launcher(vehicle.launcher)
         #: the simulator's own parameters (SIM_*): the world, the faults, the sensors
-        self.sim_params = ParamStore(world_params(vehicle) + sensor_suite.PARAMS)
+        self.sim_params = ParamStore(world_params(vehicle) + sensor_suite.PARAMS + launch_faults.PARAMS)
         self.world = World(self.sim_params, vehicle, self.rng)
         self.sensors = SensorSuite(self.sim_params, LocalFrame(home), self.rng)
+        #: the launch faults' draws (SIM_LNCH_*), from a stream of their own
+        self.faults = LaunchFaults(self.sim_params, self.seed)
         self.autopilot: Autopilot | None = Autopilot(vehicle, home, self.events) if autopilot else None
         #: the autopilot's command entry points (arm, set_mode, takeoff, ...); None without an autopilot
         self.commands: Commander | None = Commander(self.autopilot) if self.autopilot is not None else None
@@ -213,6 +221,9 @@ class Simulation:
         self._next_battery_us = self.t_us
         self._armed_open_loop = sc.armed
         self._push: ExternalWrench | None = None
+        #: a hang-fire's late ignition: (when, µs; the speed, the settings, the fault), None: none due
+        self._hang_fire: tuple[int, float | None, LaunchSettings, FaultDraw] | None = None
+        self._launch_error = LaunchError()
         self.launcher.reset()
         self.world.reset()
         self.sensors.reset()
@@ -231,6 +242,7 @@ class Simulation:
         """
         self.seed = int(seed)
         self.rng.bit_generator.state = np.random.PCG64(self.seed).state  # what default_rng(seed) holds
+        self.faults.reseed(self.seed)
         self.t_us = 0
         self.quiet_declined_us = -1
         self.events.clear()
@@ -322,32 +334,76 @@ class Simulation:
         if refusal is None:
             refusal = check_launch(speed, settings, self.state, self.rocket_loaded,  # type: ignore[arg-type]  # a Refusal of the settings set refusal: here it is LaunchSettings
                                    self.armed, self.vehicle)
+        prediction = self.predict_impact(speed, settings) if refusal is None else None  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
+        if refusal is None and self.launcher.params.get_int("LNCH_RANGE_CHK") == 1 and self.autopilot is not None:
+            refusal = range_safety.refusal(prediction, self.world.wind_ned_mps, self.autopilot.fence,
+                                           self.autopilot.home_ned, self.launcher.params)
         if refusal is not None:
             self.events.status(f"Launch refused: {refusal.reason}", Severity.WARNING)
             return LaunchOutcome(False, refusal)
+        fault = self.faults.draw()
+        if self.autopilot is not None:
+            self.autopilot.ignition(self.t_us)
+        if fault.kind == "misfire":
+            self.events.status("Launcher: ignition, but the rocket did not leave (no break-wire)", Severity.CRITICAL)
+            return LaunchOutcome(True, None, None, fault.describe())
+        if fault.kind == "hang_fire":
+            self._hang_fire = (self.t_us + int(round(fault.delay_s * 1e6)), speed, settings, fault)  # type: ignore[assignment]  # no refusal: settings is LaunchSettings
+            self.events.status("Launcher: ignition, but the rocket did not leave (no break-wire)", Severity.CRITICAL)
+            return LaunchOutcome(True, None, None, "hang-fire")
+        return self._separate(speed, settings, fault, prediction)  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
+
+    def predict_impact(self, speed_mps: float | None = None,
+                       settings: LaunchSettings | None = None) -> ImpactPrediction | None:
+        """Where the rocket would land if fired now at ``speed_mps`` (None: ``LNCH_VEL``) with ``settings``
+        (None: the launcher's), from the autopilot's estimate (the truth without an autopilot), in the
+        wind at the vehicle; None without a rocket or for a motor-driven one (see :mod:`.range_safety`)."""
+        if not self.rocket_loaded or (speed_mps is None and self.vehicle.rocket.motor is not None):
+            return None
+        if settings is None:
+            resolved = self.launch_settings()
+            if isinstance(resolved, Refusal):
+                return None
+            settings = resolved
+        state = self.autopilot.state if self.autopilot is not None else self.state
+        speed = self.launcher.velocity_mps if speed_mps is None else speed_mps
+        return range_safety.predict(state, speed, settings, self.vehicle, self.dt_us, self.world.wind_ned_mps,
+                                    range_safety.uncertainty(self.launcher.params))
+
+    def _separate(self, speed: float | None, settings: LaunchSettings, fault: FaultDraw,
+                  prediction: ImpactPrediction | None) -> LaunchOutcome:
+        """The rocket leaves now (or bursts: a CATO), with the fault's speed and pointing errors."""
         before = self.state
-        sep = separate(before, speed, settings, self.vehicle, self.dt_us)  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
+        if fault.kind == "cato":
+            sep = cato_separation(before, self.faults.params.get("SIM_LNCH_CATO_I"), self.vehicle, self.dt_us)
+        else:
+            sep = separate(before, speed, settings, self.vehicle, self.dt_us)
+            if sep.rocket is not None and not sep.tube_exit_us:
+                sep = replace(sep, rocket=aim(sep.rocket, split_bodies(before, self.vehicle).rocket_vel_ned_mps,
+                                              fault.error))
+        self._launch_error = fault.error
         if speed is None:
             speed = sep.tube_exit_speed_mps
         self.rocket_loaded = False
         self.model = QuadModel.create(self.vehicle, rocket_loaded=False)
         self.state = sep.quad
-        self.rocket = sep.rocket
+        self.rocket = sep.rocket if fault.kind != "cato" else None
         self._rocket_t_us = self.t_us
         # A motor-driven rocket: in the tube until its exit, then under thrust (see _rocket_exit).
         self._rocket_body = tube_model.body_of(self.vehicle) if sep.tube_exit_us else None
         self._ignition_us = self.t_us
         self._tube_exit_us = self.t_us + sep.tube_exit_us if sep.tube_exit_us else None
         self._tube_exit_speed = sep.tube_exit_speed_mps
-        if self._tube_exit_us is not None:
+        if self._tube_exit_us is not None or fault.kind == "cato":
             self.rocket = None
+            self._tube_exit_us = None if fault.kind == "cato" else self._tube_exit_us
         self._monitor_due_us = self.t_us
         self._recoil = sep.recoil
         self._recoil_start_us = self.t_us
         self._recoil_end_us = self.t_us + (sep.recoil.duration_us if sep.recoil else 0)
         self._hold_throttle = sep.hold_throttle
         self._hold_end_us = self.t_us + sep.hold_us
-        self.launch_monitor = LaunchMonitor(self.t_us, speed, before, sep)
+        self.launch_monitor = LaunchMonitor(self.t_us, speed, before, sep, prediction, fault.describe())
         # The IMU at the launch instant: what telemetry stamped with the launch shows.
         self.sensors.resample_imu(self.t_us, self.state, self.specific_force_frd(), self.throttle)
         if self.autopilot is not None:
@@ -355,11 +411,16 @@ class Simulation:
             self.autopilot.begin_launch(self.t_us, before.pos_ned_m, sep.hold_us,
                                         (before, sep.quad) if jumped else None)
         report = self.launch_monitor.report
+        if fault.kind == "cato":
+            self.events.status(f"Launch: CATO, the motor burst ({self.faults.params.get('SIM_LNCH_CATO_I'):g} N.s "
+                               "on the airframe, no rocket flight)", Severity.CRITICAL)
+            self.events.append(LaunchEvent(report))
+            return LaunchOutcome(True, None, report, fault.describe())
         self.events.status(f"Launch: rocket away at {speed:.2f} m/s ({sep.settings.model})"
                            + (f", leaving the tube after {sep.tube_exit_us / 1000:.0f} ms" if sep.tube_exit_us else ""),
                            Severity.NOTICE)
         self.events.append(LaunchEvent(report))
-        return LaunchOutcome(True, None, report)
+        return LaunchOutcome(True, None, report, fault.describe())
 
     def fire_launcher(self, source: str) -> LaunchOutcome:
         """The launcher's trigger (a servo output or relay) fired: the motor, or a launch at ``LNCH_VEL``.
@@ -389,7 +450,7 @@ class Simulation:
             ap.pending_launch = None
             out = self.launch(req.rocket_speed_mps, **req.overrides)
             if not out.accepted:
-                ap.status(f"Mission: launch item {req.seq} refused, continuing", Severity.WARNING)
+                ap.launch_failed(f"mission launch item {req.seq} refused ({out.reason})")
         if self.launcher.triggered(ap.outputs.servo_us, ap.outputs.relays):
             self.fire_launcher("its output")
         if self.t_us >= self._next_battery_us:
@@ -471,6 +532,8 @@ class Simulation:
             ends.append(held)
         if self._tube_exit_us is not None:
             ends.append(self._tube_exit_us)
+        if self._hang_fire is not None:
+            ends.append(self._hang_fire[0])
         rocket = self.rocket
         if rocket is not None and rocket.in_flight and self.fly_rocket_in_step:
             ends.append(self._rocket_t_us + ROCKET_PERIOD_US)
@@ -551,6 +614,8 @@ class Simulation:
                 self._crashed(touchdown)
         if self._tube_exit_us is not None and t_us >= self._tube_exit_us:
             self._rocket_exit(t_us)
+        if self._hang_fire is not None and t_us >= self._hang_fire[0]:
+            self._late_ignition()
         rocket = self.rocket
         if rocket is not None and rocket.in_flight and self.fly_rocket_in_step \
                 and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
@@ -561,6 +626,19 @@ class Simulation:
                 or (rocket is not None and not rocket.in_flight)):
             self.look_at_launch(touchdown)
 
+    def _late_ignition(self) -> None:
+        """A hang-fire's motor lights now, whatever the vehicle is doing by then."""
+        assert self._hang_fire is not None
+        _, speed, settings, fault = self._hang_fire
+        self._hang_fire = None
+        if not self.rocket_loaded:
+            return  # another launch took the rocket meanwhile
+        self.events.status(f"Launcher: late ignition, {fault.delay_s:.2f} s after the igniter (a hang-fire)",
+                           Severity.CRITICAL)
+        if self.autopilot is not None:
+            self.autopilot.ignition(self.t_us)
+        self._separate(speed, settings, fault, self.predict_impact(speed, settings))
+
     # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
     def launch_forces_active(self) -> bool:
         """A launch acts on the vehicle now: the thesis model's held throttle, a recoil pulse, the
@@ -568,7 +646,7 @@ class Simulation:
         t = self.t_us
         return ((self._hold_throttle is not None and t < self._hold_end_us)
                 or (self._recoil is not None and t < self._recoil_end_us)
-                or self._tube_exit_us is not None or self._push is not None)
+                or self._tube_exit_us is not None or self._push is not None or self._hang_fire is not None)
 
     def quiet_times(self) -> tuple[int, int, int, int, int | None]:
         """(next control tick, next battery tick, next launch-monitor look, last battery tick, the
@@ -630,8 +708,11 @@ class Simulation:
         w = body_to_ned(s.q_wxyz, cross(s.omega_frd_radps, r))
         un = body_to_ned(s.q_wxyz, u)
         ve = self._tube_exit_speed
-        self.rocket = RocketState(tuple(s.pos_ned_m[i] + p[i] for i in range(3)),  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
-                                  tuple(s.vel_ned_mps[i] + w[i] + un[i] * ve for i in range(3)))  # type: ignore[arg-type]  # a vector built by a generator: mypy sees tuple[float, ...]
+        muzzle_vel: Vec3 = (s.vel_ned_mps[0] + w[0], s.vel_ned_mps[1] + w[1], s.vel_ned_mps[2] + w[2])
+        self.rocket = aim(RocketState((s.pos_ned_m[0] + p[0], s.pos_ned_m[1] + p[1], s.pos_ned_m[2] + p[2]),
+                                      (muzzle_vel[0] + un[0] * ve, muzzle_vel[1] + un[1] * ve,
+                                       muzzle_vel[2] + un[2] * ve)),
+                          muzzle_vel, self._launch_error)   # a crooked or slow exit (SIM_LNCH_PNT, _VSD)
         self._rocket_t_us = t_us
         self.events.status(f"Rocket out of the tube at {ve:.1f} m/s")
 
