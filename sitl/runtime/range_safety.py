@@ -83,8 +83,9 @@ def fence_margin_m(prediction: ImpactPrediction, fence: Fence, home_ned_m: Vec3)
 
 def refusal(prediction: ImpactPrediction | None, wind_ned_mps: Vec3, fence: Fence, home_ned_m: Vec3,
             params: ParamStore) -> Refusal | None:
-    """Why range safety refuses the launch now (None: it may go).  Temporary refusals: the wind may
-    drop, the vehicle may move or turn."""
+    """Why range safety refuses the launch now (None: it may go).  The refusals are not "temporary"
+    (COMMAND_ACK DENIED, not TEMPORARILY_REJECTED): the same launch sent again is refused again
+    until the wind drops or the vehicle moves or turns."""
     wind_max = params.get("LNCH_WIND_MAX")
     wind = math.hypot(wind_ned_mps[0], wind_ned_mps[1])
     if wind_max > 0.0 and wind > wind_max:
