@@ -94,6 +94,6 @@ def refusal(prediction: ImpactPrediction | None, wind_ned_mps: Vec3, fence: Fenc
         return Refusal("range_unknown", "no impact prediction for this launch (LNCH_RANGE_CHK needs one)", False)
     margin = fence_margin_m(prediction, fence, home_ned_m)
     if margin is not None and margin[0] < 0.0:
-        verb = "leaves the fence" if margin[1] == "the fence" else "enters an exclusion zone"
+        verb = "leaves the fence" if margin[1] == "the fence" else "is in an exclusion zone"
         return Refusal("range_fence", f"impact ellipse {verb} by {-margin[0]:.0f} m", False)
     return None

@@ -339,7 +339,10 @@ class Simulation:
             refusal = range_safety.refusal(prediction, self.world.wind_ned_mps, self.autopilot.fence,
                                            self.autopilot.home_ned, self.launcher.params)
         if refusal is not None:
-            self.events.status(f"Launch refused: {refusal.reason}", Severity.WARNING)
+            # Range safety's reasons say "Launch: ..." (as a ground station shows them in one 50-character
+            # STATUSTEXT); the others "Launch refused: ...".
+            prefix = "Launch: " if refusal.code.startswith("range_") else "Launch refused: "
+            self.events.status(prefix + refusal.reason, Severity.WARNING)
             return LaunchOutcome(False, refusal)
         fault = self.faults.draw()
         if self.autopilot is not None:

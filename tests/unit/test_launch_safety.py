@@ -137,7 +137,7 @@ def test_a_launch_whose_ellipse_leaves_the_fence_is_refused_with_the_distance_an
     assert not out.accepted and out.refusal.code == "range_fence" and not out.refusal.temporary
     over = int(out.reason.split(" by ")[1].split()[0])
     assert over == pytest.approx(sim.predict_impact().impact_ne_m[0] + major - 120.0, abs=2.0)
-    assert any(t.startswith("Launch refused: impact ellipse leaves the fence by") for t in _texts(sim))
+    assert any(t.startswith("Launch: impact ellipse leaves the fence by") for t in _texts(sim))
     assert sim.rocket_loaded and sim.launch_monitor is None and sim.rocket is None
     # The servo trigger is refused the same way; with the check off the launch goes.
     assert not sim.fire_launcher("its output").accepted and sim.rocket_loaded
@@ -155,7 +155,7 @@ def test_a_wide_fence_lets_it_go_and_an_exclusion_zone_or_the_wind_stops_it():
     lat = 54.648056 + math.degrees(n / 6_378_137.0)
     _circle_fence(zone, 10.0, inclusion=False, centre=(lat, 24.061944))
     out = zone.launch(60.0)
-    assert not out.accepted and "enters an exclusion zone" in out.reason
+    assert not out.accepted and "is in an exclusion zone" in out.reason
     windy = _hover(LNCH_RANGE_CHK=1, LNCH_WIND_MAX=5.0, SIM_WIND_SPD=8.0)
     out = windy.launch(60.0)
     assert not out.accepted and out.refusal.code == "range_wind" and "LNCH_WIND_MAX 5" in out.reason
@@ -172,7 +172,7 @@ def test_a_refused_mission_launch_takes_lnch_fail_act():
     sim.run_for(0.5)
     assert sim.autopilot.mode_id is ModeId.RTL and sim.rocket_loaded
     texts = _texts(sim)
-    assert any(t.startswith("Launch refused: impact ellipse leaves the fence") for t in texts)
+    assert any(t.startswith("Launch: impact ellipse leaves the fence") for t in texts)
     assert any("Launch failed: mission launch item 1 refused" in t and t.endswith("RTL") for t in texts)
 
 

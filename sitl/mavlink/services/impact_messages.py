@@ -2,14 +2,19 @@
 
 While the vehicle carries a rocket and is off the ground, once a second of simulated time:
 
-* an **ADSB_VEHICLE** at the predicted impact point, callsign ``IMPACT``, emitter type
-  ``POINT_OBSTACLE``, on the ground (altitude AMSL of the ground plane), its heading the bearing
-  of the ellipse's major axis.  Why this message: QGroundControl draws every
-  ADSB_VEHICLE it hears on its fly view's map (its ADSB vehicle manager), and
-  MAVProxy's ``adsb`` module draws them on its map, each with its callsign, and
-  neither needs a dialect or a plugin; a mission or rally item would be written
-  into the vehicle's stores, and a second MAVLink system would be taken for a
-  vehicle.  Its ICAO address is ``0xEE0000 + sysid``, one per vehicle.
+* an **ADSB_VEHICLE** at the predicted impact point, callsign ``IMPACT``, on the
+  ground (altitude AMSL of the ground plane), its heading the bearing of the
+  ellipse's major axis, in ArduPilot's own form for a point that is not an
+  aircraft: its object-avoidance database sends each obstacle as an ADSB_VEHICLE
+  with emitter type 255 and the obstacle's radius in ``squawk`` (cm)
+  (``AP_OADatabase::send_adsb_vehicle``); here the radius is the ellipse's
+  semi-major axis.  Why this message: QGroundControl draws every ADSB_VEHICLE it
+  hears on its fly view's map (its ADSB vehicle manager), and MAVProxy's ``adsb``
+  module draws it on its map with a circle of that radius; neither needs a dialect
+  or a plugin.  A mission or rally item would be written into the vehicle's stores,
+  and a second MAVLink system would be taken for a vehicle.  Its ICAO address is
+  ``0x00EE00 + sysid``, one per vehicle, in the band MAVProxy takes as a real
+  address (it would re-type the lowest and highest ones as its own test obstacles).
 * the figures as **NAMED_VALUE_FLOAT** (NE from home, m; see
   :mod:`sitl.physics.impact_prediction` for the 95 % ellipse)::
 
@@ -31,8 +36,10 @@ from sitl.mavlink.encoders.system import named_float
 from sitl.mavlink.services.service import Context, Out, Service
 
 PERIOD_US = 1_000_000
-ICAO_BASE = 0xEE0000
+ICAO_BASE = 0x00EE00
 CALLSIGN = b"IMPACT"
+#: ArduPilot's emitter type for an object-avoidance database item (not in MAVLink's ADSB_EMITTER_TYPE)
+EMITTER_OBSTACLE = 255
 
 
 class ImpactService(Service):
@@ -64,7 +71,7 @@ class ImpactService(Service):
         adsb = MAV.MAVLink_adsb_vehicle_message(
             ICAO_BASE + ctx.sysid, int(round(geo.lat_deg * 1e7)), int(round(geo.lon_deg * 1e7)),
             MAV.ADSB_ALTITUDE_TYPE_GEOMETRIC, int(round(geo.alt_m * 1000)), int(round(bearing * 100)) % 36000,
-            0, 0, CALLSIGN, MAV.ADSB_EMITTER_TYPE_POINT_OBSTACLE, 0, flags, 0)
+            0, 0, CALLSIGN, EMITTER_OBSTACLE, 0, flags, min(65535, int(round(major * 100.0))))
         values = (("IMP_N", n), ("IMP_E", e), ("IMP_RNG", math.hypot(n - pos[0], e - pos[1])),
                   ("IMP_SMAJ", major), ("IMP_SMIN", minor), ("IMP_BRG", bearing), ("IMP_TOF", pred.time_of_flight_s))
         return [Out(adsb)] + [Out(named_float(ctx, k, v)) for k, v in values]
