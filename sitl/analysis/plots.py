@@ -205,3 +205,48 @@ def dispersion_figures(summary: dict[str, Any], rows: list[dict[str, Any]], swee
     plt.close(fig)
     paths.append(path)
     return paths
+
+
+def envelope_figure(name: str, table: list[dict[str, Any]], axes: list[str], target: float,
+                    out_dir: Path) -> Path:
+    """The go/no-go envelope: each cell's probability of a safe launch (colour and figure, with its
+    95 % interval), the cells marked go / no-go / open at ``target``, and the ``target`` contour.
+    ``axes``: the swept keys, x first, then y (one row of cells without it); a third makes panels."""
+    import numpy as np
+
+    out_dir.mkdir(parents=True, exist_ok=True)
+    xkey = axes[0]
+    ykey = axes[1] if len(axes) > 1 else None
+    pkey = axes[2] if len(axes) > 2 else None
+    panels = sorted({r[pkey] for r in table}) if pkey else [None]
+    xs = sorted({r[xkey] for r in table})
+    ys = sorted({r[ykey] for r in table}) if ykey else [None]
+    fig, axs = plt.subplots(1, len(panels), figsize=(5.2 * len(panels), 4.6), dpi=90, squeeze=False)
+    marks = {"go": "GO", "no-go": "NO", "open": "?"}
+    for ax, panel in zip(axs[0], panels):
+        grid = np.full((len(ys), len(xs)), np.nan)
+        for r in table:
+            if pkey and r[pkey] != panel:
+                continue
+            i, j = ys.index(r[ykey]) if ykey else 0, xs.index(r[xkey])
+            if r["safe_fraction"] is not None:
+                grid[i, j] = r["safe_fraction"]
+            ax.text(j, i, f"{marks[r['verdict']]}\n{(r['safe_fraction'] or 0):.3f}\n"
+                          f"[{r['ci_low']:.3f}, {r['ci_high']:.3f}]\nn={r['runs']}",
+                    ha="center", va="center", fontsize=7)
+        im = ax.imshow(grid, origin="lower", cmap="RdYlGn", vmin=0.0, vmax=1.0, aspect="auto")
+        if len(xs) > 1 and len(ys) > 1 and np.isfinite(grid).all():
+            ax.contour(grid, levels=[target], colors="k", linewidths=1.5)
+        ax.set_xticks(range(len(xs)), [f"{x:g}" if isinstance(x, float) else str(x) for x in xs])
+        ax.set_yticks(range(len(ys)), [f"{y:g}" if isinstance(y, float) else str(y) for y in ys] if ykey else [""])
+        ax.set_xlabel(xkey)
+        if ykey:
+            ax.set_ylabel(ykey)
+        if pkey:
+            ax.set_title(f"{pkey} = {panel:g}" if isinstance(panel, float) else f"{pkey} = {panel}")
+    fig.colorbar(im, ax=list(axs[0]), label="probability of a safe launch")
+    fig.suptitle(f"{name}: go where the 95 % interval is above {target:g}", fontsize=10)
+    path = out_dir / "envelope.png"
+    fig.savefig(path)
+    plt.close(fig)
+    return path

@@ -437,6 +437,11 @@ class Simulation:
         return self.launch(0.0 if motor else self.launcher.velocity_mps)
 
     @property
+    def ignition_pending(self) -> bool:
+        """A hang-fire's late ignition is still due (SIM_LNCH_HANG)."""
+        return self._hang_fire is not None
+
+    @property
     def open_loop(self) -> bool:
         """True while a launch holds the motors open-loop (the thesis model's window)."""
         return self._hold_throttle is not None and self.t_us < self._hold_end_us

@@ -20,6 +20,7 @@ from typing import Any, Callable, NamedTuple
 
 from sitl.config.loader import VehicleConfig
 from sitl.runtime.engine_report import engine_report
+from sitl.study.early_stop import EarlyStop
 from sitl.study.runs import run_batch
 from sitl.study.spec import Study
 from sitl.study.store import ResultStore
@@ -122,14 +123,30 @@ def run_study(study: Study, cfg: VehicleConfig, store: ResultStore, workers: int
         t0 = time.monotonic()  # from here: the study's own time, not the cluster's start-up
         study_f, cfg_f = client.scatter(study, broadcast=True), client.scatter(cfg, broadcast=True)
         fp = study.fingerprint()
-        futures = [client.submit(run_batch, study_f, cfg_f, p, first, count, key=f"runs-{fp}-{p}-{first}-{count}")
-                   for p, first, count in missing]
-        for fut in as_completed(futures):
+
+        def submit(batch: tuple[int, int, int]) -> Any:
+            p, first, count = batch
+            fut = client.submit(run_batch, study_f, cfg_f, p, first, count, key=f"runs-{fp}-{p}-{first}-{count}")
+            futures.append(fut)
+            return fut
+
+        plan = EarlyStop(study, store.batches()) if study.stop_ci_width is not None else None
+        if plan is None:
+            pending = as_completed([submit(b) for b in missing])
+        else:   # each point's batches in order, until its interval is narrow enough (see .early_stop)
+            first_jobs = [plan.next_batch(p, store.read_batch) for p in range(len(study.points()))]
+            pending = as_completed([submit(b) for b in first_jobs if b is not None])
+        for fut in pending:
             res = fut.result()
             store.write_batch(res["point"], res["first"], res["rows"])
             done += len(res["rows"])
             if progress is not None:
                 progress(done, len(res["rows"]))
+            if plan is not None:
+                plan.take((res["point"], res["first"], len(res["rows"])), res["rows"])
+                nxt = plan.next_batch(res["point"], store.read_batch)
+                if nxt is not None:
+                    pending.add(submit(nxt))
         n_workers = max(n_workers, len(client.scheduler_info()["workers"]))
     except KeyboardInterrupt:
         for f in futures:

@@ -19,9 +19,9 @@ from sitl.runtime.simulation import Simulation
 from sitl.study.spec import Study, run_seed
 
 #: The outcome columns of a run, in order (``runs.parquet``).
-OUTCOMES = ("launched", "recovered", "recovery_s", "crashed", "max_tilt_deg", "alt_loss_m", "drift_m",
+OUTCOMES = ("fired", "launched", "recovered", "recovery_s", "crashed", "max_tilt_deg", "alt_loss_m", "drift_m",
             "rocket_impact_n_m", "rocket_impact_e_m", "rocket_range_m", "rocket_apogee_m", "rocket_max_speed_mps",
-            "sim_s")
+            "fault", "impact_sigma", "in_range", "safe", "sim_s")
 #: The rocket alone is integrated with this step (s) once the vehicle is done: its flight is smooth
 #: (measured: impact points within 5 mm of a 1 ms step's over a 1 km range; the wind is held over a step).
 ROCKET_DT_S = 0.02
@@ -74,26 +74,56 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
     out = sim.launch(velocity, **launch)
     if not out.accepted:
         row.update({k: None for k in OUTCOMES})
-        row.update(launched=False, recovered=False, crashed=False, sim_s=0.0)
+        row.update(fired=False, launched=False, recovered=False, crashed=False, fault="", safe=None, sim_s=0.0)
         return row
+
+    def over() -> bool:
+        # The vehicle's part of the report is final (on its very step); or the rocket never left
+        # (a misfire, or a hang-fire whose late ignition is no longer due).
+        m = sim.launch_monitor
+        return m.vehicle_done if m is not None else not sim.ignition_pending
+
+    sim.step(-(-int(study.max_duration_s * 1e6) // sim.dt_us), until=over)
     monitor = sim.launch_monitor
-    assert monitor is not None  # an accepted launch is watched
-    # Until the vehicle's part of the report is final, on the very step, or max_duration_s.
-    sim.step(-(-int(study.max_duration_s * 1e6) // sim.dt_us), until=lambda: monitor.vehicle_done)
-    report = monitor.report
-    rocket = sim.finish_rocket(ROCKET_DT_S, ROCKET_MAX_S)
-    p0 = report.launch_pos_ned_m
+    rocket = sim.finish_rocket(ROCKET_DT_S, ROCKET_MAX_S) if monitor is not None else None
     impact = rocket.pos_ned_m if rocket is not None and not rocket.in_flight else None
     row.update(vehicle_outcome(sim))
-    row.update(
-        rocket_impact_n_m=None if impact is None else impact[0],
-        rocket_impact_e_m=None if impact is None else impact[1],
-        rocket_range_m=None if impact is None else math.hypot(impact[0] - p0[0], impact[1] - p0[1]),
-        rocket_apogee_m=report.rocket_apogee_m,  # a motor-driven rocket's (None: ballistic)
-        rocket_max_speed_mps=report.rocket_max_speed_mps,
-        sim_s=(sim.t_us - t0) * 1e-6,
-    )
+    row.update(fired=True, fault=out.fault if monitor is None else monitor.report.fault, sim_s=(sim.t_us - t0) * 1e-6)
+    if monitor is not None:
+        report = monitor.report
+        p0 = report.launch_pos_ned_m
+        prediction = monitor.prediction
+        row.update(
+            rocket_impact_n_m=None if impact is None else impact[0],
+            rocket_impact_e_m=None if impact is None else impact[1],
+            rocket_range_m=None if impact is None else math.hypot(impact[0] - p0[0], impact[1] - p0[1]),
+            rocket_apogee_m=report.rocket_apogee_m,  # a motor-driven rocket's (None: ballistic)
+            rocket_max_speed_mps=report.rocket_max_speed_mps,
+            impact_sigma=None if impact is None or prediction is None
+            else prediction.mahalanobis(impact[0], impact[1]),
+        )
+    else:
+        row.update(rocket_impact_n_m=None, rocket_impact_e_m=None, rocket_range_m=None, rocket_apogee_m=None,
+                   rocket_max_speed_mps=None, impact_sigma=None)
+    in_range = None
+    if study.range_radius_m is not None and impact is not None:
+        home = sim.autopilot.home_ned if sim.autopilot is not None else (0.0, 0.0, 0.0)
+        in_range = math.hypot(impact[0] - home[0], impact[1] - home[1]) <= study.range_radius_m
+    row["in_range"] = in_range
+    row["safe"] = is_safe(row)
     return row
+
+
+def is_safe(row: Mapping[str, Any]) -> bool | None:
+    """A fired launch was safe: the vehicle did not crash and recovered (or the rocket never left
+    it), and the rocket, if it flew, came down inside the range.  None for a launch not fired."""
+    if not row.get("fired"):
+        return None
+    if row.get("crashed"):
+        return False
+    if row.get("launched") and not row.get("recovered"):
+        return False
+    return row.get("in_range") is not False
 
 
 def run_batch(study: Study, cfg: VehicleConfig, point: int, first: int, count: int) -> dict[str, Any]:

@@ -42,10 +42,20 @@ ENVIRONMENT = {
     "baro_noise_m": "SIM_BARO_RND",
     "gps_noise_m": "SIM_GPS1_NOISE",
 }
+#: ``faults`` keys by meaning → the SIM_LNCH_* parameter each sets (see :mod:`sitl.runtime.launch_faults`).
+FAULTS = {
+    "misfire": "SIM_LNCH_MISF",
+    "hang_fire": "SIM_LNCH_HANG",
+    "hang_fire_max_s": "SIM_LNCH_HANG_S",
+    "cato": "SIM_LNCH_CATO",
+    "cato_impulse_ns": "SIM_LNCH_CATO_I",
+    "speed_sd_pct": "SIM_LNCH_VSD",
+    "pointing_sd_deg": "SIM_LNCH_PNT",
+}
 #: ``launch`` keys → the launch's arguments (``model`` is a recoil model's name).
 LAUNCH = ("velocity_mps", "model", "recoil_fraction", "pulse_duration_s", "thesis_window_s")
 TOP = ("name", "runs", "seed", "vehicle", "scenario", "max_duration_s", "settle_s", "batch", "launch",
-       "environment", "params", "sweep")
+       "environment", "faults", "params", "sweep", "range", "stop_when")
 DISTRIBUTIONS = {"uniform": 2, "normal": 2, "truncnormal": 4, "choice": None}
 
 
@@ -141,6 +151,10 @@ class Study:
     quantities: dict[str, Quantity]
     sweep: dict[str, tuple[Any, ...]] = field(default_factory=dict)
     source: str = ""
+    #: the range: a circle of this radius (m) about home the rocket must land in (None: no range)
+    range_radius_m: float | None = None
+    #: stop a point's runs once the 95 % interval of its safe fraction is this narrow (None: all runs)
+    stop_ci_width: float | None = None
 
     def points(self) -> list[dict[str, Any]]:
         """Each study point's fixed values (the sweep's product; one empty point without a sweep)."""
@@ -155,6 +169,8 @@ class Study:
              "max_duration_s": self.max_duration_s, "settle_s": self.settle_s,
              "quantities": {k: [q.kind, list(q.args)] for k, q in sorted(self.quantities.items())},
              "sweep": {k: list(v) for k, v in self.sweep.items()}}
+        if self.range_radius_m is not None:   # it decides the rows' in_range and safe
+            d["range_radius_m"] = self.range_radius_m
         return hashlib.sha256(json.dumps(d, sort_keys=True).encode()).hexdigest()[:16]
 
     def inputs(self, point: int, run: int) -> dict[str, Any]:
@@ -238,13 +254,19 @@ def parse_study(data: Any, source: str, runs_override: int | None = None) -> Stu
     except Exception as exc:  # noqa: BLE001 - a bad vehicle is reported as the study's problem
         problems.append(f"vehicle: {exc}")
         known = set()
-    for section in ("environment", "params"):
+    for section in ("environment", "faults", "params"):
         block = data.get(section, {}) or {}
         if not isinstance(block, Mapping):
             problems.append(f"{section}: expected a mapping, got {block!r}")
             continue
         for key, v in block.items():
-            pname = ENVIRONMENT.get(key, key) if section == "environment" else key
+            pname = ENVIRONMENT.get(key, key) if section == "environment" else FAULTS.get(key, key) \
+                if section == "faults" else key
+            if section == "faults" and key not in FAULTS:
+                near = difflib.get_close_matches(str(key), list(FAULTS), n=1)
+                problems.append(f"faults.{key}: unknown fault" + (f" (did you mean '{near[0]}'?)" if near else "")
+                                + f"; the faults are {', '.join(FAULTS)}")
+                continue
             if section == "environment" and key not in ENVIRONMENT and not str(key).startswith("SIM_"):
                 near = difflib.get_close_matches(str(key), list(ENVIRONMENT), n=1)
                 problems.append(f"environment.{key}: unknown key" + (f" (did you mean '{near[0]}'?)" if near else "")
@@ -267,12 +289,14 @@ def parse_study(data: Any, source: str, runs_override: int | None = None) -> Stu
         section, _, sub = str(key).partition(".")
         if section == "environment" and sub in ENVIRONMENT:
             dotted = f"params.{ENVIRONMENT[sub]}"
+        elif section == "faults" and sub in FAULTS:
+            dotted = f"params.{FAULTS[sub]}"
         elif section in ("environment", "params") and sub:
             dotted = f"params.{sub}"
         elif section == "launch" and sub in LAUNCH:
             dotted = key
         else:
-            problems.append(f"sweep.{key}: expected launch.<key>, environment.<key> or params.<NAME>")
+            problems.append(f"sweep.{key}: expected launch.<key>, environment.<key>, faults.<key> or params.<NAME>")
             continue
         if not isinstance(values, list) or not values:
             problems.append(f"sweep.{key}: expected a non-empty list of values, got {values!r}")
@@ -283,10 +307,30 @@ def parse_study(data: Any, source: str, runs_override: int | None = None) -> Stu
             sweep[dotted] = tuple(c.args[0] for c in checked)  # type: ignore[union-attr]  # every entry checked not None just above
         else:
             problems.append(f"sweep.{key}: each value must be a constant")
+    range_radius_m = _mapping_number(data, "range", "radius_m", lambda v: 0.0 < v <= 1e6,
+                                     "a radius in metres, 0..1000000", problems)
+    stop_ci_width = _mapping_number(data, "stop_when", "ci_width", lambda v: 0.0 < v < 1.0,
+                                    "an interval width between 0 and 1", problems)
     if problems:
         raise StudyError(source, problems)
     return Study(name, runs_override or runs, seed, vehicle, scenario, max_duration, settle, batch, quantities,
-                 sweep, source)
+                 sweep, source, range_radius_m, stop_ci_width)
+
+
+def _mapping_number(data: Mapping, section: str, key: str, check: Any, text: str,
+                    problems: list[str]) -> float | None:
+    """``section: {key: number}`` (the only key), checked; None when the section is absent."""
+    block = data.get(section)
+    if block is None:
+        return None
+    if not isinstance(block, Mapping) or set(block) != {key}:
+        problems.append(f"{section}: expected {{{key}: number}}, got {block!r}")
+        return None
+    v = block[key]
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or not check(v):
+        problems.append(f"{section}.{key}: expected {text}, got {v!r}")
+        return None
+    return float(v)
 
 
 def load_study(path: str | Path, runs_override: int | None = None) -> Study:

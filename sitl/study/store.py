@@ -80,6 +80,11 @@ class ResultStore:
         """The batches without a finished file (what a resumed study still has to run)."""
         return [b for b in self.batches() if not self.chunk_path(b[0], b[1]).exists()]
 
+    def read_batch(self, point: int, first: int) -> list[dict[str, Any]] | None:
+        """A finished batch's rows (None: not finished)."""
+        path = self.chunk_path(point, first)
+        return pq.read_table(path).to_pylist() if path.exists() else None
+
     def write_batch(self, point: int, first: int, rows: list[dict[str, Any]]) -> None:
         """Keep a finished batch (atomically: a file appears whole or not at all)."""
         table = pa.Table.from_pylist(rows)

@@ -6,7 +6,11 @@
   (numpy's linear interpolation) and maximum over the runs that have a value;
 * ``rocket_impact``: the mean impact point (north, east; m from home), the
   sample covariance (n − 1), and ``cep50_m``, the median distance of the impact
-  points from their mean (the circular error probable about the mean point).
+  points from their mean (the circular error probable about the mean point);
+* ``safe_fraction`` of the fired launches (:func:`sitl.study.runs.is_safe`: no crash,
+  recovered, the rocket inside the study's range) with its Wilson interval, the
+  launch ``faults`` seen (by kind), and ``impact_sigma``: where each rocket landed
+  in the standard deviations of the impact predicted at ignition.
 """
 
 from __future__ import annotations
@@ -55,12 +59,35 @@ def impact_statistics(north: Sequence[float | None], east: Sequence[float | None
             "cep50_m": cep}
 
 
+def fault_kind(fault: str | None) -> str:
+    """A launch report's fault text → its kind: "none", "misfire", "hang-fire", "cato" or "scatter"."""
+    if not fault:
+        return "none"
+    first = fault.split(",")[0].split()[0]
+    return first if first in ("misfire", "hang-fire", "cato") else "scatter"
+
+
+def safe_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:
+    """The fired launches' safe fraction and its Wilson 95 % interval."""
+    fired = [r for r in rows if r.get("fired")]
+    safe = sum(1 for r in fired if r.get("safe"))
+    lo, hi = wilson(safe, len(fired))
+    return {"fired": len(fired), "safe": safe, "safe_fraction": safe / len(fired) if fired else None,
+            "safe_ci95": [lo, hi]}
+
+
 def point_summary(point: int, fixed: dict[str, Any], runs: int, rows: list[dict[str, Any]]) -> dict[str, Any]:
     """One study point's statistics from its rows."""
     launched = [r for r in rows if r.get("launched")]
     recovered = sum(1 for r in launched if r.get("recovered"))
     lo, hi = wilson(recovered, len(launched))
+    faults: dict[str, int] = {}
+    for r in rows:
+        if r.get("fired"):
+            kind = fault_kind(r.get("fault"))
+            faults[kind] = faults.get(kind, 0) + 1
     return {
+        **safe_statistics(rows), "faults": faults, "impact_sigma": spread([r.get("impact_sigma") for r in launched]),
         "point": point, "fixed": fixed, "runs": runs, "completed": len(rows), "launched": len(launched),
         "recovered_fraction": recovered / len(launched) if launched else None,
         "recovered_ci95": [lo, hi],
