@@ -19,6 +19,7 @@ nav:
   - Several vehicles: several.md
   - Dispersion studies: dispersion.md
   - A rocket with a motor: motor.md
+  - Launch safety: launch-safety.md
   - ArduPilot on this physics: ardupilot.md
   - Parity with ArduCopter: parity.md
   - Learning launch recovery: gym.md
