@@ -338,7 +338,7 @@ class Autopilot:
     def ignition(self, t_us: int) -> None:
         """The igniter fired: the launcher should report the rocket gone (:meth:`begin_launch`) within
         ``LNCH_TIMEOUT``, or the launch has failed (a misfire, or a hang-fire so far)."""
-        self.launch.ignite(t_us)
+        self.launch.ignite(t_us, self.readings.imu.accel_frd_mps2 if self.readings is not None else None)
 
     def launch_failed(self, reason: str) -> None:
         """A launch failed or was refused: say so and take ``LNCH_FAIL_ACT`` (0: carry on)."""
@@ -399,6 +399,10 @@ class Autopilot:
         if t_us >= self._next_fence_check_us:
             self._next_fence_check_us = t_us + FENCE_CHECK_US
             self._check_fence()
+        if readings is not None and self.launch.stuck_push(readings.imu.accel_frd_mps2,
+                                                           self.vehicle.launcher.direction_frd()):
+            self.status("Launch: thrust felt but the rocket did not leave (stuck in the tube)", Severity.CRITICAL)
+            self.launch_failed("the rocket is stuck in the tube")
         if self.launch.departure_overdue(t_us, self.params.get("LNCH_TIMEOUT")):
             self.launch_failed(f"the rocket did not leave {self.params.get('LNCH_TIMEOUT'):g} s after ignition")
         if self.launch.active and self.launch.update(t_us, state.pos_ned_m, state.vel_ned_mps, state.q_wxyz,

@@ -49,6 +49,10 @@ RECOVERY_ALT_M = 0.5
 RECOVERY_SPEED_MPS = 0.5
 RECOVERY_TILT_DEG = 5.0
 RECOVERY_HOLD_S = 1.0
+#: A push along the launcher's axis this much (m/s², specific force) above what the accelerometer read
+#: at ignition, with the rocket not gone: its motor burns in the tube (a 1 kg rocket's J motor gives
+#: about 70 m/s² on this vehicle; the vehicle's own manoeuvres stay well below).
+STUCK_PUSH_MPS2 = 10.0
 
 
 def tilt_deg(q: Quat) -> float:
@@ -94,15 +98,32 @@ class LaunchSequencer:
         #: the igniter fired at this time (µs) and the launcher has not yet reported the rocket gone
         #: (None: no ignition pending)
         self.ignition_us: int | None = None
+        #: the accelerometer's reading at ignition (m/s², FRD; None: no reading)
+        self.ignition_accel_frd: Vec3 | None = None
 
     @property
     def awaiting_departure(self) -> bool:
         """Ignition commanded, the rocket still in the launcher (a misfire or a hang-fire, so far)."""
         return self.ignition_us is not None
 
-    def ignite(self, t_us: int) -> None:
-        """The igniter fired at ``t_us``: the rocket should leave now (:meth:`begin` says it did)."""
+    def ignite(self, t_us: int, accel_frd_mps2: Vec3 | None = None) -> None:
+        """The igniter fired at ``t_us`` (the accelerometer reading ``accel_frd_mps2`` then): the rocket
+        should leave now (:meth:`begin` says it did)."""
         self.ignition_us = t_us
+        self.ignition_accel_frd = accel_frd_mps2
+
+    def stuck_push(self, accel_frd_mps2: Vec3, axis_frd: Vec3) -> bool:
+        """True once if, the rocket not gone, the accelerometer feels a push along the launcher's axis
+        (:data:`STUCK_PUSH_MPS2` above the reading at ignition): the rocket is stuck, its motor burning.
+        The ignition is then no longer awaited."""
+        f0 = self.ignition_accel_frd
+        if self.ignition_us is None or f0 is None:
+            return False
+        push = sum((accel_frd_mps2[i] - f0[i]) * axis_frd[i] for i in range(3))
+        if push < STUCK_PUSH_MPS2:
+            return False
+        self.ignition_us = None
+        return True
 
     def departure_overdue(self, t_us: int, timeout_s: float) -> bool:
         """True once, ``timeout_s`` after an ignition the rocket did not follow (then no longer awaited)."""

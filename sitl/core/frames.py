@@ -128,6 +128,14 @@ def cross(a: Sequence[float], b: Sequence[float]) -> Vec3:
     )
 
 
+def across(u_ned: Sequence[float]) -> tuple[Vec3, Vec3]:
+    """Two unit vectors across the unit direction ``u_ned``: to its right (horizontal; east for a
+    vertical ``u``) and above it (``right × u``), the frame pointing and thrust errors are drawn in."""
+    n = math.hypot(u_ned[0], u_ned[1])
+    r: Vec3 = (-u_ned[1] / n, u_ned[0] / n, 0.0) if n > 1e-9 else (0.0, 1.0, 0.0)   # u x down, normalised
+    return r, cross(r, u_ned)
+
+
 def ned_to_study(v_ned: Sequence[float]) -> Vec3:
     """A world vector in NED to the study's x-forward, y-left, z-up frame."""
     return (v_ned[0], -v_ned[1], -v_ned[2])

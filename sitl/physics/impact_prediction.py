@@ -26,7 +26,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sitl.core.frames import Vec3
+from sitl.core.frames import Vec3, across
 from sitl.physics.rocket_ballistic import RocketState, WindProfile, coast
 
 #: The probability the reported ellipse holds (of a Gaussian with the predicted covariance).
@@ -103,16 +103,6 @@ class ImpactPrediction:
         return self.mahalanobis(north_m, east_m) <= ELLIPSE_SCALE
 
 
-def _across(u: Vec3) -> tuple[Vec3, Vec3]:
-    """Two unit vectors across the direction ``u`` (unit): to its right (horizontal) and above it."""
-    right = (-u[1], u[0], 0.0)            # u x down
-    n = math.hypot(right[0], right[1])
-    right = (right[0] / n, right[1] / n, 0.0) if n > 1e-9 else (0.0, 1.0, 0.0)
-    r = right
-    up = (r[1] * u[2] - r[2] * u[1], r[2] * u[0] - r[0] * u[2], r[0] * u[1] - r[1] * u[0])   # right x u
-    return right, up
-
-
 def aim(rocket: RocketState, launcher_vel_ned_mps: Vec3, err: LaunchError) -> RocketState:
     """The rocket leaving with ``err``: its velocity relative to the launcher (``rocket.vel`` minus the
     launcher's own) scaled by the speed factor and turned by the pointing errors."""
@@ -124,7 +114,7 @@ def aim(rocket: RocketState, launcher_vel_ned_mps: Vec3, err: LaunchError) -> Ro
     if speed == 0.0:
         return rocket
     u = (rel[0] / speed, rel[1] / speed, rel[2] / speed)
-    right, up = _across(u)
+    right, up = across(u)
     ty, tp = math.tan(err.yaw_rad), math.tan(err.pitch_rad)
     d = tuple(u[i] + ty * right[i] + tp * up[i] for i in range(3))
     k = speed * err.speed_factor / math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)

@@ -87,6 +87,34 @@ class Motor:
             return self.total_kg
         return self.total_kg - self.propellant_kg * self.impulse(t_s) / self.total_impulse_ns
 
+    def cut_at(self, t_s: float) -> "Motor":
+        """This motor burning short: thrust stops at ``t_s`` and the propellant left stays in it (a
+        burn-through, a nozzle lost); ``t_s`` at or after the burn's end: the motor itself."""
+        if t_s >= self.burn_time_s:
+            return self
+        t_s = max(t_s, 1e-6)
+        i = bisect.bisect_right(self.times_s, t_s)
+        burnt = self.propellant_kg * self.impulse(t_s) / self.total_impulse_ns if self.total_impulse_ns > 0 else 0.0
+        # the thrust at the cut, then none a microsecond later (an abrupt end, not a ramp)
+        return Motor(f"{self.designation} (cut at {t_s:.2f} s)", self.times_s[:i] + (t_s, t_s + 1e-6),
+                     self.thrust_n[:i] + (self.thrust(t_s), 0.0), burnt, self.total_kg, self.diameter_m,
+                     self.length_m, self.maker, self.source)
+
+    def after(self, t_s: float) -> "Motor":
+        """What is left of this motor ``t_s`` after ignition, as a motor lit now: the rest of its curve
+        and its mass then (a rocket held in the tube while the motor burns, then let go)."""
+        if t_s <= 0.0:
+            return self
+        left = self.total_kg - self.mass(t_s)   # the propellant already burnt
+        if t_s >= self.burn_time_s:
+            return Motor(f"{self.designation} (burnt out)", (0.0, 1e-6), (0.0, 0.0), 0.0, self.total_kg - left,
+                         self.diameter_m, self.length_m, self.maker, self.source)
+        i = bisect.bisect_right(self.times_s, t_s)
+        times = (0.0,) + tuple(t - t_s for t in self.times_s[i:])
+        thrust = (self.thrust(t_s),) + self.thrust_n[i:]
+        return Motor(f"{self.designation} (after {t_s:.2f} s)", times, thrust, self.propellant_kg - left,
+                     self.total_kg - left, self.diameter_m, self.length_m, self.maker, self.source)
+
 
 def parse_eng(text: str, source: str) -> Motor:
     """A motor from the text of a RASP ``.eng`` file (the first motor in it)."""

@@ -21,7 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from sitl.core.frames import Vec3
+from sitl.core.frames import Vec3, across
 from sitl.physics import atmosphere
 from sitl.physics.motor import Motor
 
@@ -40,6 +40,10 @@ class RocketBody:
     drag_coefficient: float
     motor: Motor
     cd_mach: tuple[tuple[float, float], ...] = ()
+    #: the thrust's angle off the rocket's axis (rad; a nozzle set askew) and the direction it leans,
+    #: around the axis (rad from the axis's right, toward its top; see sitl.core.frames.across)
+    thrust_misalign_rad: float = 0.0
+    thrust_misalign_azimuth_rad: float = 0.0
 
     @property
     def area_m2(self) -> float:
@@ -92,6 +96,15 @@ def free_derivative(pos: Vec3, vel: Vec3, t_s: float, body: RocketBody, g: float
     if s > 1e-9:
         a = (thrust / s - k * s)
         acc = (a * va[0], a * va[1], a * va[2] + g)
+        if body.thrust_misalign_rad and thrust:
+            # The thrust leans off the axis (the air-relative velocity) by the misalignment, in a
+            # direction fixed to that axis's frame; the part along the axis shrinks by its cosine.
+            u = (va[0] / s, va[1] / s, va[2] / s)
+            r, up = across(u)
+            d, az = body.thrust_misalign_rad, body.thrust_misalign_azimuth_rad
+            side, back = thrust * math.sin(d), thrust * (1.0 - math.cos(d))
+            c, sn = math.cos(az), math.sin(az)
+            acc = tuple(acc[i] - back * u[i] + side * (c * r[i] + sn * up[i]) for i in range(3))  # type: ignore[assignment]  # a 3-vector built by a generator
     else:
         acc = (0.0, 0.0, g)
     return vel, acc

@@ -20,6 +20,21 @@ Each ignition draws its faults from these parameters (all off by default):
     across the tube (the tip-off at the tube's exit of a real launcher shows as
     the same kind of error in this point-mass flight).
 
+A motor-driven rocket (the ``tube`` model) can also:
+
+``SIM_LNCH_STUCK`` / ``SIM_LNCH_STUCK_S``
+    stick in the tube for ``SIM_LNCH_STUCK_S`` seconds (0: for good): its thrust
+    pushes the vehicle along the tube, at the mount, and the vehicle's mass does not
+    drop; let go, the rocket leaves with what is left of its burn;
+``SIM_LNCH_SHORT`` / ``SIM_LNCH_SHORT_F``
+    burn short: the thrust stops at ``SIM_LNCH_SHORT_F`` of the burn time (the
+    propellant left stays in the motor); cut inside the tube, the rocket sticks;
+``SIM_LNCH_MISAL``
+    fly with its thrust this many degrees off its axis, toward a direction drawn
+    around it (a nozzle set askew).
+
+On an impulsive launch (no motor) these three do nothing.
+
 The draws come from a random stream of their own, seeded from the simulation's
 seed, so a seeded run repeats its faults and enabling a fault does not change
 the sensor noise or the turbulence of that run.
@@ -43,6 +58,11 @@ PARAMS = (
     ParamDef("SIM_LNCH_CATO_I", 5.0, 0.0, 200.0, "N.s", "Launch fault: a CATO's impulse on the airframe"),
     ParamDef("SIM_LNCH_VSD", 0.0, 0.0, 50.0, "%", "Launch fault: 1-sigma scatter of the rocket's speed"),
     ParamDef("SIM_LNCH_PNT", 0.0, 0.0, 30.0, "deg", "Launch fault: 1-sigma pointing error of the launcher"),
+    ParamDef("SIM_LNCH_STUCK", 0.0, 0.0, 1.0, "", "Launch fault: probability the rocket sticks in the tube"),
+    ParamDef("SIM_LNCH_STUCK_S", 1.0, 0.0, 60.0, "s", "Launch fault: how long it sticks (0: for good)"),
+    ParamDef("SIM_LNCH_SHORT", 0.0, 0.0, 1.0, "", "Launch fault: probability the motor burns short"),
+    ParamDef("SIM_LNCH_SHORT_F", 0.5, 0.0, 1.0, "", "Launch fault: the share of the burn a short motor makes"),
+    ParamDef("SIM_LNCH_MISAL", 0.0, 0.0, 20.0, "deg", "Launch fault: the motor's thrust misalignment"),
 )
 
 #: Mixed into the simulation's seed for the faults' own stream ("LNCH").
@@ -57,6 +77,12 @@ class FaultDraw:
     kind: str
     delay_s: float = 0.0
     error: LaunchError = LaunchError()
+    #: a motor's faults: how long it sticks in the tube (None: it does not; 0: for good), the share of
+    #: its burn it makes (1: all), its thrust's misalignment and the direction of it around the axis (rad)
+    stuck_s: float | None = None
+    burn_fraction: float = 1.0
+    misalign_rad: float = 0.0
+    misalign_azimuth_rad: float = 0.0
 
     def describe(self) -> str:
         """For people and the launch report: "" for a clean launch."""
@@ -65,6 +91,12 @@ class FaultDraw:
             parts.append(f"hang-fire {self.delay_s:.2f} s")
         elif self.kind != "ok":
             parts.append(self.kind)
+        if self.stuck_s is not None:
+            parts.append(f"stuck in the tube {self.stuck_s:.2f} s" if self.stuck_s > 0 else "stuck in the tube")
+        if self.burn_fraction < 1.0:
+            parts.append(f"burnt short at {100.0 * self.burn_fraction:.0f} %")
+        if self.misalign_rad:
+            parts.append(f"thrust {math.degrees(self.misalign_rad):.1f} deg off its axis")
         e = self.error
         if e.speed_factor != 1.0:
             parts.append(f"speed {100.0 * (e.speed_factor - 1.0):+.1f} %")
@@ -90,6 +122,10 @@ class LaunchFaults:
         p = self.params
         u_misfire, u_hang, u_delay, u_cato = self._rng.random(4)
         z_speed, z_pitch, z_yaw = self._rng.standard_normal(3)
+        u_stuck, u_short, u_azimuth = self._rng.random(3)   # drawn after the others: their draws stay put
+        stuck_s = p.get("SIM_LNCH_STUCK_S") if u_stuck < p.get("SIM_LNCH_STUCK") else None
+        burn_fraction = p.get("SIM_LNCH_SHORT_F") if u_short < p.get("SIM_LNCH_SHORT") else 1.0
+        misalign = (math.radians(p.get("SIM_LNCH_MISAL")), 2.0 * math.pi * float(u_azimuth))
         error = LaunchError(1.0 + 0.01 * p.get("SIM_LNCH_VSD") * float(z_speed),
                             math.radians(p.get("SIM_LNCH_PNT")) * float(z_pitch),
                             math.radians(p.get("SIM_LNCH_PNT")) * float(z_yaw))
@@ -100,5 +136,6 @@ class LaunchFaults:
         if u_cato < p.get("SIM_LNCH_CATO"):
             return FaultDraw("cato", 0.0, error)
         if u_hang < p.get("SIM_LNCH_HANG"):
-            return FaultDraw("hang_fire", max(1e-3, float(1.0 - u_delay) * p.get("SIM_LNCH_HANG_S")), error)
-        return FaultDraw("ok", 0.0, error)
+            return FaultDraw("hang_fire", max(1e-3, float(1.0 - u_delay) * p.get("SIM_LNCH_HANG_S")), error,
+                             stuck_s, burn_fraction, *misalign)
+        return FaultDraw("ok", 0.0, error, stuck_s, burn_fraction, *misalign)

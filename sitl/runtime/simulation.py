@@ -59,10 +59,9 @@ from sitl.physics.model import (
     steps_in_flight,
 )
 from sitl.physics.vehicle_params import VehicleParams
-from sitl.physics.recoil import tube as tube_model
 from sitl.physics.rocket_ballistic import RocketState, coast, rocket_step
 from sitl.physics.rocket_flight import RocketBody, free_step
-from sitl.runtime import launch_faults, quiet, range_safety, sensor_suite
+from sitl.runtime import launch_faults, motor_faults, quiet, range_safety, sensor_suite
 from sitl.runtime.launch_faults import FaultDraw, LaunchFaults
 from sitl.runtime.launch_report import (
     MONITOR_PERIOD_US,
@@ -223,6 +222,8 @@ class Simulation:
         self._push: ExternalWrench | None = None
         #: a hang-fire's late ignition: (when, µs; the speed, the settings, the fault), None: none due
         self._hang_fire: tuple[int, float | None, LaunchSettings, FaultDraw] | None = None
+        #: a stuck rocket's release: (when, µs; the settings, the fault, the vehicle with what is left of its motor)
+        self._stuck_release: tuple[int, LaunchSettings, FaultDraw, VehicleParams] | None = None
         self._launch_error = LaunchError()
         self.launcher.reset()
         self.world.reset()
@@ -374,13 +375,24 @@ class Simulation:
                                     range_safety.uncertainty(self.launcher.params))
 
     def _separate(self, speed: float | None, settings: LaunchSettings, fault: FaultDraw,
-                  prediction: ImpactPrediction | None) -> LaunchOutcome:
-        """The rocket leaves now (or bursts: a CATO), with the fault's speed and pointing errors."""
+                  prediction: ImpactPrediction | None, vehicle: VehicleParams | None = None) -> LaunchOutcome:
+        """The rocket leaves now (or bursts: a CATO; or sticks in its tube), with the fault's errors.
+        ``vehicle``: the vehicle with what is left of its motor (a stuck rocket let go)."""
         before = self.state
+        vehicle = vehicle or motor_faults.launch_vehicle(self.vehicle, fault)
+        tube = settings.model == "tube"
+        if tube and fault.stuck_s is not None:
+            return self._stick(settings, fault, vehicle)
         if fault.kind == "cato":
             sep = cato_separation(before, self.faults.params.get("SIM_LNCH_CATO_I"), self.vehicle, self.dt_us)
         else:
-            sep = separate(before, speed, settings, self.vehicle, self.dt_us)
+            try:
+                sep = separate(before, speed, settings, vehicle, self.dt_us)
+            except ValueError:
+                if not tube:
+                    raise
+                # the motor stopped with the rocket still in the tube (a short burn): it is stuck there
+                return self._stick(settings, replace(fault, stuck_s=0.0), vehicle)
             if sep.rocket is not None and not sep.tube_exit_us:
                 sep = replace(sep, rocket=aim(sep.rocket, split_bodies(before, self.vehicle).rocket_vel_ned_mps,
                                               fault.error))
@@ -393,7 +405,7 @@ class Simulation:
         self.rocket = sep.rocket if fault.kind != "cato" else None
         self._rocket_t_us = self.t_us
         # A motor-driven rocket: in the tube until its exit, then under thrust (see _rocket_exit).
-        self._rocket_body = tube_model.body_of(self.vehicle) if sep.tube_exit_us else None
+        self._rocket_body = motor_faults.flight_body(vehicle, fault) if sep.tube_exit_us else None
         self._ignition_us = self.t_us
         self._tube_exit_us = self.t_us + sep.tube_exit_us if sep.tube_exit_us else None
         self._tube_exit_speed = sep.tube_exit_speed_mps
@@ -438,8 +450,10 @@ class Simulation:
 
     @property
     def ignition_pending(self) -> bool:
-        """A hang-fire's late ignition is still due (SIM_LNCH_HANG)."""
-        return self._hang_fire is not None
+        """The rocket has yet to leave, or has yet to stop pushing: a hang-fire's late ignition is due, or
+        a stuck rocket's release, or its motor still pushes the vehicle."""
+        return (self._hang_fire is not None or self._stuck_release is not None
+                or (self.launch_monitor is None and self._recoil is not None and self.t_us < self._recoil_end_us))
 
     @property
     def open_loop(self) -> bool:
@@ -542,6 +556,8 @@ class Simulation:
             ends.append(self._tube_exit_us)
         if self._hang_fire is not None:
             ends.append(self._hang_fire[0])
+        if self._stuck_release is not None:
+            ends.append(self._stuck_release[0])
         rocket = self.rocket
         if rocket is not None and rocket.in_flight and self.fly_rocket_in_step:
             ends.append(self._rocket_t_us + ROCKET_PERIOD_US)
@@ -624,6 +640,8 @@ class Simulation:
             self._rocket_exit(t_us)
         if self._hang_fire is not None and t_us >= self._hang_fire[0]:
             self._late_ignition()
+        if self._stuck_release is not None and t_us >= self._stuck_release[0]:
+            self._release()
         rocket = self.rocket
         if rocket is not None and rocket.in_flight and self.fly_rocket_in_step \
                 and t_us - self._rocket_t_us >= ROCKET_PERIOD_US:
@@ -633,6 +651,33 @@ class Simulation:
                 touchdown is not None or t_us >= self._monitor_due_us
                 or (rocket is not None and not rocket.in_flight)):
             self.look_at_launch(touchdown)
+
+    def _stick(self, settings: LaunchSettings, fault: FaultDraw, vehicle: VehicleParams) -> LaunchOutcome:
+        """The rocket sticks in its tube: its motor pushes the vehicle, whose mass stays what it was, for
+        ``fault.stuck_s`` (0: the whole burn); then, if thrust is left, it is let go (:meth:`_release`)."""
+        motor = vehicle.rocket.motor
+        assert motor is not None   # only a motor-driven rocket sticks
+        hold_s = fault.stuck_s if fault.stuck_s else motor.burn_time_s
+        self._recoil = motor_faults.stuck_thrust(vehicle, min(hold_s, motor.burn_time_s), self.dt_us)
+        self._recoil_start_us = self.t_us
+        self._recoil_end_us = self.t_us + self._recoil.duration_us
+        rest = motor.after(hold_s)
+        if fault.stuck_s and rest.total_impulse_ns > 0.0:
+            self._stuck_release = (self.t_us + int(round(hold_s * 1e6)), settings, replace(fault, stuck_s=None),
+                                   motor_faults.with_motor(vehicle, rest))
+        self.events.status("Launcher: the rocket is stuck in the tube (no break-wire), its motor burning",
+                           Severity.CRITICAL)
+        return LaunchOutcome(True, None, None, fault.describe())
+
+    def _release(self) -> None:
+        """The stuck rocket comes free and leaves the tube with what is left of its motor."""
+        assert self._stuck_release is not None
+        _, settings, fault, vehicle = self._stuck_release
+        self._stuck_release = None
+        self.events.status("Launcher: the rocket came free of the tube", Severity.CRITICAL)
+        if self.autopilot is not None:
+            self.autopilot.ignition(self.t_us)
+        self._separate(None, settings, fault, None, vehicle)
 
     def _late_ignition(self) -> None:
         """A hang-fire's motor lights now, whatever the vehicle is doing by then."""
@@ -654,7 +699,8 @@ class Simulation:
         t = self.t_us
         return ((self._hold_throttle is not None and t < self._hold_end_us)
                 or (self._recoil is not None and t < self._recoil_end_us)
-                or self._tube_exit_us is not None or self._push is not None or self._hang_fire is not None)
+                or self._tube_exit_us is not None or self._push is not None or self._hang_fire is not None
+                or self._stuck_release is not None)
 
     def quiet_times(self) -> tuple[int, int, int, int, int | None]:
         """(next control tick, next battery tick, next launch-monitor look, last battery tick, the

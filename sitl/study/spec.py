@@ -51,6 +51,11 @@ FAULTS = {
     "cato_impulse_ns": "SIM_LNCH_CATO_I",
     "speed_sd_pct": "SIM_LNCH_VSD",
     "pointing_sd_deg": "SIM_LNCH_PNT",
+    "stuck": "SIM_LNCH_STUCK",
+    "stuck_s": "SIM_LNCH_STUCK_S",
+    "short_burn": "SIM_LNCH_SHORT",
+    "short_burn_fraction": "SIM_LNCH_SHORT_F",
+    "misalignment_deg": "SIM_LNCH_MISAL",
 }
 #: ``launch`` keys → the launch's arguments (``model`` is a recoil model's name).
 LAUNCH = ("velocity_mps", "model", "recoil_fraction", "pulse_duration_s", "thesis_window_s")

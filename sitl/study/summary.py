@@ -60,11 +60,17 @@ def impact_statistics(north: Sequence[float | None], east: Sequence[float | None
 
 
 def fault_kind(fault: str | None) -> str:
-    """A launch report's fault text → its kind: "none", "misfire", "hang-fire", "cato" or "scatter"."""
+    """A launch report's fault text → its kind: "none", "misfire", "hang-fire", "cato", "stuck", "short burn",
+    "misaligned" or "scatter" (the first that applies)."""
     if not fault:
         return "none"
     first = fault.split(",")[0].split()[0]
-    return first if first in ("misfire", "hang-fire", "cato") else "scatter"
+    if first in ("misfire", "hang-fire", "cato"):
+        return first
+    for text, kind in (("stuck", "stuck"), ("burnt short", "short burn"), ("off its axis", "misaligned")):
+        if text in fault:
+            return kind
+    return "scatter"
 
 
 def safe_statistics(rows: list[dict[str, Any]]) -> dict[str, Any]:

@@ -242,8 +242,75 @@ def test_bad_values_for_the_new_parameters_are_refused_with_their_range():
                       ("LNCH_PRED_VSD", -2.0), ("LNCH_PRED_PSD", 90.0), ("LNCH_TIMEOUT", 0.0),
                       ("LNCH_FAIL_ACT", 7), ("SIM_LNCH_MISF", 1.5), ("SIM_LNCH_HANG", -0.1),
                       ("SIM_LNCH_HANG_S", 0.0), ("SIM_LNCH_CATO", 2.0), ("SIM_LNCH_CATO_I", -5.0),
-                      ("SIM_LNCH_VSD", 80.0), ("SIM_LNCH_PNT", 45.0)):
+                      ("SIM_LNCH_VSD", 80.0), ("SIM_LNCH_PNT", 45.0), ("SIM_LNCH_STUCK", 1.1),
+                      ("SIM_LNCH_STUCK_S", -1.0), ("SIM_LNCH_SHORT", -0.5), ("SIM_LNCH_SHORT_F", 1.5),
+                      ("SIM_LNCH_MISAL", 25.0)):
         before = sim.params.get(name)
         with pytest.raises(ParamError, match="outside"):
             sim.params.set(name, bad)
         assert sim.params.get(name) == before
+
+
+# -- a motor-driven rocket's faults (the J360 vehicle) -----------------------------------------------
+
+J360 = load_vehicle("j360")
+
+
+def _j360(seed: int = 2, **params: float) -> Simulation:
+    sim = Simulation(J360.vehicle, scenario="hover50", seed=seed, param_overrides={**J360.param_overrides, **params})
+    sim.run_for(1.0)
+    return sim
+
+
+def test_a_rocket_stuck_in_the_tube_pushes_the_vehicle_is_detected_and_then_comes_free():
+    sim = _j360(SIM_LNCH_STUCK=1.0, SIM_LNCH_STUCK_S=0.3, LNCH_FAIL_ACT=1)
+    mass = sim.model.mass.mass_kg
+    out = sim.launch(0.0)
+    assert out.accepted and out.fault == "stuck in the tube 0.30 s" and out.report is None
+    sim.run_for(0.05)
+    # The mass has not dropped, the thrust has pushed the vehicle along the tube (north and up)...
+    assert sim.rocket_loaded and sim.model.mass.mass_kg == mass
+    assert sim.state.vel_ned_mps[0] > 1.0
+    # ... and the autopilot felt it without waiting for LNCH_TIMEOUT, and held.
+    texts = _texts(sim)
+    assert "Launch: thrust felt but the rocket did not leave (stuck in the tube)" in texts
+    assert sim.autopilot.mode_id is ModeId.LOITER
+    sim.run_for(0.3)
+    assert not sim.rocket_loaded and sim.launch_monitor is not None
+    assert any("came free" in t for t in _texts(sim))
+    sim.run_until(lambda s: s.launch_monitor.report.complete, 60.0)
+    assert sim.launch_monitor.report.rocket_impact_ned_m is not None
+
+
+def test_a_rocket_stuck_for_good_keeps_its_mass_and_the_whole_burn_pushes():
+    sim = _j360(SIM_LNCH_STUCK=1.0, SIM_LNCH_STUCK_S=0.0)
+    assert sim.launch(0.0).fault == "stuck in the tube"
+    sim.run_for(J360.vehicle.rocket.motor.burn_time_s + 0.5)
+    assert sim.rocket_loaded and sim.launch_monitor is None and not sim.ignition_pending
+    # about 1 kN.s along a 30 deg tube on a 5 kg vehicle: no autopilot saves that
+    assert sim.run_until(lambda s: s.crashed, 15.0) and sim.rocket_loaded
+
+
+def test_a_short_burn_and_a_misaligned_thrust_land_the_rocket_elsewhere_and_are_reported():
+    ranges = {}
+    for name, params in (("clean", {}), ("short", {"SIM_LNCH_SHORT": 1.0, "SIM_LNCH_SHORT_F": 0.5}),
+                         ("askew", {"SIM_LNCH_MISAL": 1.0})):
+        sim = _j360(**params)
+        sim.fly_rocket_in_step = False
+        out = sim.launch(0.0)
+        sim.run_for(1.0)
+        ranges[name] = (math.hypot(*sim.finish_rocket(0.02, 600.0).pos_ned_m[:2]), out.fault)
+    assert ranges["clean"][1] == "" and ranges["short"][1] == "burnt short at 50 %"
+    assert ranges["askew"][1] == "thrust 1.0 deg off its axis"
+    assert ranges["short"][0] < 0.8 * ranges["clean"][0]   # half the impulse: a far shorter flight
+    assert abs(ranges["askew"][0] - ranges["clean"][0]) > 10.0
+
+
+def test_motor_cut_and_rest_keep_the_impulse_and_the_mass():
+    m = J360.vehicle.rocket.motor
+    cut, rest = m.cut_at(0.5), m.after(0.5)
+    assert cut.total_impulse_ns == pytest.approx(m.impulse(0.5), abs=1e-3) and cut.mass(10.0) == pytest.approx(m.mass(0.5))
+    assert cut.thrust(0.49) == pytest.approx(m.thrust(0.49)) and cut.thrust(0.51) == 0.0
+    assert rest.total_impulse_ns + m.impulse(0.5) == pytest.approx(m.total_impulse_ns, rel=1e-9)
+    assert rest.mass(0.0) == pytest.approx(m.mass(0.5)) and rest.mass(9.0) == pytest.approx(m.mass(9.0))
+    assert m.after(5.0).total_impulse_ns == 0.0 and m.cut_at(5.0) is m

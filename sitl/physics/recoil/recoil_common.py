@@ -49,7 +49,8 @@ class RecoilForce:
     is set; it acts at ``point_frd_m`` from the quadcopter's centre of mass.  A
     ``profile`` instead gives both for each ``profile_step_us`` since the start,
     ``((force_ned_n, point_frd_m), ...)``: a load that changes and moves (the rocket
-    sliding along its tube), the last entry held to the end.
+    sliding along its tube), the last entry held to the end (``profile_frd``: the
+    forces in the body frame).
     """
 
     duration_us: int
@@ -58,6 +59,9 @@ class RecoilForce:
     force_ned_n: Vec3 | None = None
     profile: tuple[tuple[Vec3, Vec3], ...] = ()
     profile_step_us: int = 1000
+    #: the profile's forces are body-fixed (FRD) instead of NED: a rocket stuck in its tube pushes
+    #: along the tube as the airframe turns
+    profile_frd: bool = False
 
     def wrench(self, q_wxyz: tuple[float, float, float, float], fraction: float = 1.0,
                elapsed_us: int = 0) -> ExternalWrench:
@@ -65,8 +69,8 @@ class RecoilForce:
         ``elapsed_us`` after the start."""
         point = self.point_frd_m
         if self.profile:
-            force_ned, point = self.profile[min(elapsed_us // self.profile_step_us, len(self.profile) - 1)]
-            f = ned_to_body(q_wxyz, force_ned)
+            force, point = self.profile[min(elapsed_us // self.profile_step_us, len(self.profile) - 1)]
+            f = force if self.profile_frd else ned_to_body(q_wxyz, force)
         elif self.force_frd_n is not None:
             f = self.force_frd_n
         else:
