@@ -11,9 +11,11 @@ exactly when the autopilot asks:
   across the tube.
 
 These five inputs are propagated by central differences (a sigma-point
-transform, as a divided-difference filter does): the nominal coast and one pair
-at ±1σ of each input, eleven coasts in all, each one call of the compiled coast
-where it is built.  The impact's mean and 2×2 covariance (north, east) follow;
+transform, as a divided-difference filter does): the nominal flight and one pair
+at ±1σ of each input, eleven flights in all: for a ballistic rocket each one call
+of the compiled coast where it is built (0.8 ms for the eleven), for a
+motor-driven one the powered flight of :mod:`.rocket_flight` from the tube's
+exit at a coarse step (about 50 ms for the eleven).  The impact's mean and 2×2 covariance (north, east) follow;
 the ellipse reported is the region holding :data:`ELLIPSE_PROBABILITY` of a
 Gaussian with that covariance (2.45σ on each principal axis, the 2-D analogue
 of "2σ": a 1-D 2σ interval holds 95.4 %, the 2-D 2σ ellipse only 86.5 %).
@@ -25,9 +27,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 from sitl.core.frames import Vec3, across
 from sitl.physics.rocket_ballistic import RocketState, WindProfile, coast
+from sitl.physics.rocket_flight import RocketBody, free_step
 
 #: The probability the reported ellipse holds (of a Gaussian with the predicted covariance).
 ELLIPSE_PROBABILITY = 0.95
@@ -121,39 +125,69 @@ def aim(rocket: RocketState, launcher_vel_ned_mps: Vec3, err: LaunchError) -> Ro
     return RocketState(rocket.pos_ned_m, (v0[0] + k * d[0], v0[1] + k * d[1], v0[2] + k * d[2]), rocket.in_flight)
 
 
-def _land(rocket: RocketState, wind_ned_mps: Vec3, mass_kg: float, drag_area_m2: float, rho: float,
-          g: float) -> tuple[float, float, float] | None:
-    """(north, east, flight time) of one coast; None if it does not come down in COAST_MAX_S."""
-    profile: WindProfile = (wind_ned_mps, (0.0, 0.0, 0.0), 1, 1.0, 0.0)   # the same wind at every height
-    end, n = coast(rocket, COAST_DT_S, int(COAST_MAX_S / COAST_DT_S), mass_kg, drag_area_m2, rho, g, profile)
-    if end.in_flight or not all(math.isfinite(c) for c in end.pos_ned_m):
+#: Where one flight from a departure state comes down in a given wind: (north, east, time of flight)
+#: from the departure, or None if it does not come down.
+Lander = Callable[[RocketState, Vec3], "tuple[float, float, float] | None"]
+
+
+def ballistic_lander(mass_kg: float, drag_area_m2: float, air_density_kgm3: float, gravity_mps2: float) -> Lander:
+    """The coast of :mod:`.rocket_ballistic` (the compiled one where it is built), the wind the same at
+    every height."""
+    def land(rocket: RocketState, wind_ned_mps: Vec3) -> tuple[float, float, float] | None:
+        profile: WindProfile = (wind_ned_mps, (0.0, 0.0, 0.0), 1, 1.0, 0.0)
+        end, n = coast(rocket, COAST_DT_S, int(COAST_MAX_S / COAST_DT_S), mass_kg, drag_area_m2,
+                       air_density_kgm3, gravity_mps2, profile)
+        if end.in_flight or not all(math.isfinite(c) for c in end.pos_ned_m):
+            return None
+        return end.pos_ned_m[0], end.pos_ned_m[1], n * COAST_DT_S
+    return land
+
+
+#: A powered flight's steps (s): during the burn, and after it.  Measured on the J360's 4 km flight:
+#: the impact within 3 cm of a 1 ms step's, at a seventieth of the cost.
+POWERED_DT_S = (0.02, 0.1)
+
+
+def powered_lander(body: RocketBody, gravity_mps2: float, t0_s: float) -> Lander:
+    """The powered flight of :mod:`.rocket_flight` from ``t0_s`` after ignition (the tube's exit)."""
+    def land(rocket: RocketState, wind_ned_mps: Vec3) -> tuple[float, float, float] | None:
+        p, v, t = rocket.pos_ned_m, rocket.vel_ned_mps, t0_s
+        burn = body.motor.burn_time_s
+        while t - t0_s < COAST_MAX_S:
+            dt = POWERED_DT_S[0] if t < burn else POWERED_DT_S[1]
+            p2, v2 = free_step(p, v, t, dt, body, gravity_mps2, wind_ned_mps)
+            if not all(math.isfinite(c) for c in p2):
+                return None
+            if p2[2] >= 0.0:
+                f = p[2] / (p[2] - p2[2]) if p2[2] != p[2] else 1.0
+                return p[0] + f * (p2[0] - p[0]), p[1] + f * (p2[1] - p[1]), t + f * dt - t0_s
+            p, v, t = p2, v2, t + dt
         return None
-    return end.pos_ned_m[0], end.pos_ned_m[1], n * COAST_DT_S
+    return land
 
 
 def predict_impact(rocket: RocketState, launcher_vel_ned_mps: Vec3, wind_ned_mps: Vec3,
-                   unc: LaunchUncertainty, mass_kg: float, drag_area_m2: float, air_density_kgm3: float,
-                   gravity_mps2: float) -> ImpactPrediction | None:
+                   unc: LaunchUncertainty, land: Lander) -> ImpactPrediction | None:
     """The impact of ``rocket`` (its state as it leaves the launcher, NED from home) and its spread.
 
     ``launcher_vel_ned_mps``: the launcher's own velocity then (the speed and pointing errors act on
-    the rocket's velocity relative to it).  None when the nominal rocket does not come down.
+    the rocket's velocity relative to it); ``land``: its flight (:func:`ballistic_lander`,
+    :func:`powered_lander`).  None when the nominal rocket does not come down.
     """
-    args = (mass_kg, drag_area_m2, air_density_kgm3, gravity_mps2)
-    nominal = _land(rocket, wind_ned_mps, *args)
+    nominal = land(rocket, wind_ned_mps)
     if nominal is None:
         return None
     w, s, p = unc.wind_sd_mps, unc.speed_sd_frac, unc.pointing_sd_rad
     pairs: list[tuple[tuple[float, float, float] | None, tuple[float, float, float] | None]] = []
     for dn, de in ((w, 0.0), (0.0, w)):
         if w > 0.0:
-            pairs.append(tuple(_land(rocket, (wind_ned_mps[0] + k * dn, wind_ned_mps[1] + k * de, wind_ned_mps[2]),
-                                     *args) for k in (1.0, -1.0)))  # type: ignore[arg-type]  # a pair built by a generator
+            pairs.append(tuple(land(rocket, (wind_ned_mps[0] + k * dn, wind_ned_mps[1] + k * de, wind_ned_mps[2]))
+                               for k in (1.0, -1.0)))  # type: ignore[arg-type]  # a pair built by a generator
     for err in ((s, 0.0, 0.0), (0.0, p, 0.0), (0.0, 0.0, p)):
         if any(err):
-            pairs.append(tuple(_land(aim(rocket, launcher_vel_ned_mps, LaunchError(1.0 + k * err[0], k * err[1],
-                                                                                     k * err[2])),
-                                     wind_ned_mps, *args) for k in (1.0, -1.0)))  # type: ignore[arg-type]  # a pair built by a generator
+            pairs.append(tuple(land(aim(rocket, launcher_vel_ned_mps,
+                                        LaunchError(1.0 + k * err[0], k * err[1], k * err[2])), wind_ned_mps)
+                               for k in (1.0, -1.0)))  # type: ignore[arg-type]  # a pair built by a generator
     n0, e0, tof = nominal
     mean_n, mean_e = n0, e0
     cnn = cne = cee = 0.0

@@ -3,9 +3,13 @@
 The prediction starts from what the autopilot believes (its estimated state), not
 from the truth: the separation the launch would make from that state
 (:func:`sitl.physics.launch_physics.separate`, the same physics the launch then
-uses), then the coasts of :mod:`sitl.physics.impact_prediction` in the wind the
+uses), then the flights of :mod:`sitl.physics.impact_prediction` in the wind the
 vehicle measures where it is (what the WIND message reports), with the
-uncertainties the launcher's parameters give:
+uncertainties the launcher's parameters give.  A motor-driven rocket's tube phase
+(a tenth of a second in which the vehicle's answer to the tube's load decides
+where the tube points at the exit) is flown instead in a copy of the simulation,
+autopilot and all, from the truth; the flight after the exit is predicted as for
+the others.  The uncertainties:
 
 ``LNCH_PRED_WSD``  1σ of the wind along the flight (m/s, each horizontal axis);
 ``LNCH_PRED_VSD``  1σ of the rocket's speed off the launcher (% of it);
@@ -16,21 +20,29 @@ relay trigger) is refused, before anything fires, when the 95 % ellipse leaves
 the horizontal fence (the circle ``FENCE_RADIUS`` around home and the uploaded
 inclusion zones, as ``FENCE_TYPE`` declares them, whether or not ``FENCE_ENABLE``
 is on: the range is the range), enters an exclusion zone, or when the wind is
-above ``LNCH_WIND_MAX`` (0: no limit).  A motor-driven rocket has no prediction
-yet; the check then refuses, since it cannot be made.
+above ``LNCH_WIND_MAX`` (0: no limit).  Without a prediction (a motor that cannot
+push its rocket out of the tube) the check refuses, since it cannot be made.
 """
 
 from __future__ import annotations
 
 import math
+from typing import Callable
 
 from sitl.autopilot.fence import Fence
 from sitl.core.frames import Vec3
 from sitl.core.params import ParamStore
-from sitl.physics.impact_prediction import ImpactPrediction, LaunchUncertainty, predict_impact
+from sitl.physics.impact_prediction import (
+    ImpactPrediction,
+    LaunchUncertainty,
+    ballistic_lander,
+    powered_lander,
+    predict_impact,
+)
 from sitl.physics.launch_physics import LaunchSettings, Refusal, separate
 from sitl.physics.model import VehicleState
 from sitl.physics.recoil import get as recoil_model
+from sitl.physics.recoil import tube as tube_model
 from sitl.physics.recoil.recoil_common import split_bodies
 from sitl.physics.rocket_ballistic import RocketState
 from sitl.physics.vehicle_params import VehicleParams
@@ -56,18 +68,33 @@ def departure(state: VehicleState, speed_mps: float, settings: LaunchSettings, v
     return sep.rocket, split_bodies(state, vehicle).rocket_vel_ned_mps
 
 
-def predict(state: VehicleState, speed_mps: float, settings: LaunchSettings, vehicle: VehicleParams, dt_us: int,
-            wind_ned_mps: Vec3, unc: LaunchUncertainty) -> ImpactPrediction | None:
-    """The predicted impact of a ballistic rocket fired now at ``speed_mps`` (see the module docstring)."""
-    if vehicle.rocket.motor is not None or not math.isfinite(speed_mps) or speed_mps <= 0.0:
+#: How a motor-driven rocket leaves the tube: its state at the muzzle, the muzzle's velocity (NED) and
+#: the exit's time after ignition (s).
+TubeExit = tuple[RocketState, Vec3, float]
+
+
+def predict(state: VehicleState, speed_mps: float | None, settings: LaunchSettings, vehicle: VehicleParams,
+            dt_us: int, wind_ned_mps: Vec3, unc: LaunchUncertainty,
+            tube_exit: Callable[[], TubeExit | None] | None = None) -> ImpactPrediction | None:
+    """The predicted impact of a rocket fired now (see the module docstring): at ``speed_mps`` by an
+    impulsive launch, or by its motor out of the tube (``speed_mps`` None or the ``tube`` model), from
+    where ``tube_exit()`` says it leaves (the simulation flies the tube phase in a copy of itself)."""
+    r = vehicle.rocket
+    if speed_mps is None or settings.model == "tube":
+        exit_ = tube_exit() if r.motor is not None and tube_exit is not None else None
+        if exit_ is None:
+            return None
+        rocket, launcher_vel, t_exit = exit_
+        return predict_impact(rocket, launcher_vel, wind_ned_mps, unc,
+                              powered_lander(tube_model.body_of(vehicle), vehicle.gravity_mps2, t_exit))
+    if not math.isfinite(speed_mps) or speed_mps <= 0.0:
         return None
     dep = departure(state, speed_mps, settings, vehicle, dt_us)
     if dep is None:
         return None
     rocket, launcher_vel = dep
-    r = vehicle.rocket
-    return predict_impact(rocket, launcher_vel, wind_ned_mps, unc, r.mass_kg, r.drag_area_m2,
-                          vehicle.air_density_kgm3, vehicle.gravity_mps2)
+    return predict_impact(rocket, launcher_vel, wind_ned_mps, unc,
+                          ballistic_lander(r.mass_kg, r.drag_area_m2, vehicle.air_density_kgm3, vehicle.gravity_mps2))
 
 
 def fence_margin_m(prediction: ImpactPrediction, fence: Fence, home_ned_m: Vec3) -> tuple[float, str] | None:

@@ -15,6 +15,7 @@ over this class.
 
 from __future__ import annotations
 
+import copy
 import enum
 import math
 from dataclasses import dataclass, replace
@@ -225,6 +226,8 @@ class Simulation:
         #: a stuck rocket's release: (when, µs; the settings, the fault, the vehicle with what is left of its motor)
         self._stuck_release: tuple[int, LaunchSettings, FaultDraw, VehicleParams] | None = None
         self._launch_error = LaunchError()
+        #: the tube's muzzle's velocity when the rocket left it (NED, m/s)
+        self._muzzle_vel: Vec3 = (0.0, 0.0, 0.0)
         self.launcher.reset()
         self.world.reset()
         self.sensors.reset()
@@ -359,10 +362,11 @@ class Simulation:
 
     def predict_impact(self, speed_mps: float | None = None,
                        settings: LaunchSettings | None = None) -> ImpactPrediction | None:
-        """Where the rocket would land if fired now at ``speed_mps`` (None: ``LNCH_VEL``) with ``settings``
-        (None: the launcher's), from the autopilot's estimate (the truth without an autopilot), in the
-        wind at the vehicle; None without a rocket or for a motor-driven one (see :mod:`.range_safety`)."""
-        if not self.rocket_loaded or (speed_mps is None and self.vehicle.rocket.motor is not None):
+        """Where the rocket would land if fired now at ``speed_mps`` (None: ``LNCH_VEL``, or its motor for
+        a rocket that has one) with ``settings`` (None: the launcher's), from the autopilot's estimate (the
+        truth without an autopilot), in the wind at the vehicle; None without a rocket (see
+        :mod:`.range_safety`)."""
+        if not self.rocket_loaded:
             return None
         if settings is None:
             resolved = self.launch_settings()
@@ -370,9 +374,30 @@ class Simulation:
                 return None
             settings = resolved
         state = self.autopilot.state if self.autopilot is not None else self.state
-        speed = self.launcher.velocity_mps if speed_mps is None else speed_mps
+        motor = self.vehicle.rocket.motor is not None
+        # A rocket with a motor is fired by it (the tube model) when no speed is asked, as fire_launcher does.
+        speed = (None if motor else self.launcher.velocity_mps) if speed_mps is None else speed_mps
+        tube = settings if settings.model == "tube" else replace(settings, model="tube")
         return range_safety.predict(state, speed, settings, self.vehicle, self.dt_us, self.world.wind_ned_mps,
-                                    range_safety.uncertainty(self.launcher.params))
+                                    range_safety.uncertainty(self.launcher.params), lambda: self._tube_rollout(tube))
+
+    def _tube_rollout(self, settings: LaunchSettings) -> range_safety.TubeExit | None:
+        """A motor-driven rocket's tube phase flown in a copy of this simulation (this one unchanged): the
+        rocket at the muzzle, the muzzle's velocity and the exit's time after ignition; None if it cannot
+        leave.  About 90 ms for a J360 (the copy, the tube's load, the ticks to the exit)."""
+        twin = copy.deepcopy(self)
+        twin.fly_rocket_in_step = False
+        try:
+            twin._separate(None, settings, FaultDraw("ok"), None)
+        except ValueError:   # the motor cannot push the rocket out of the tube
+            return None
+        exit_us = twin._tube_exit_us
+        if exit_us is None:
+            return None
+        twin.step(-(-(exit_us - twin.t_us) // twin.dt_us))
+        if twin.rocket is None:
+            return None
+        return twin.rocket, twin._muzzle_vel, (twin._rocket_t_us - twin._ignition_us) * 1e-6
 
     def _separate(self, speed: float | None, settings: LaunchSettings, fault: FaultDraw,
                   prediction: ImpactPrediction | None, vehicle: VehicleParams | None = None) -> LaunchOutcome:
@@ -763,6 +788,7 @@ class Simulation:
         un = body_to_ned(s.q_wxyz, u)
         ve = self._tube_exit_speed
         muzzle_vel: Vec3 = (s.vel_ned_mps[0] + w[0], s.vel_ned_mps[1] + w[1], s.vel_ned_mps[2] + w[2])
+        self._muzzle_vel = muzzle_vel
         self.rocket = aim(RocketState((s.pos_ned_m[0] + p[0], s.pos_ned_m[1] + p[1], s.pos_ned_m[2] + p[2]),
                                       (muzzle_vel[0] + un[0] * ve, muzzle_vel[1] + un[1] * ve,
                                        muzzle_vel[2] + un[2] * ve)),

@@ -19,6 +19,7 @@ from sitl.physics.impact_prediction import (
     LaunchError,
     LaunchUncertainty,
     aim,
+    ballistic_lander,
     predict_impact,
 )
 from sitl.physics.rocket_ballistic import RocketState
@@ -72,17 +73,17 @@ def test_aim_turns_and_scales_the_velocity_relative_to_the_launcher():
 
 def test_the_spread_grows_with_each_uncertainty_and_vanishes_without():
     rocket = RocketState((0.0, 0.0, -50.0), (60.0, 0.0, 0.0))
-    args = (1.0, 0.00098, 1.225, 9.80665)
-    none = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.0, 0.0), *args)
+    air = ballistic_lander(1.0, 0.00098, 1.225, 9.80665)
+    none = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.0, 0.0), air)
     vacuum_m = 60.0 * math.sqrt(100 / 9.80665)      # 50 m of fall at 60 m/s, no air
-    no_air = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.0, 0.0), 1.0, 0.0,
-                            1.225, 9.80665)
+    no_air = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.0, 0.0),
+                            ballistic_lander(1.0, 0.0, 1.225, 9.80665))
     assert no_air.impact_ne_m[0] == pytest.approx(vacuum_m, abs=0.01) and no_air.impact_ne_m[1] == 0.0
     assert none.axes_m()[0] == 0.0 and 0.95 * vacuum_m < none.impact_ne_m[0] < vacuum_m   # drag: 4 % shorter
-    speed = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.02, 0.0), *args)
+    speed = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.02, 0.0), air)
     # 2 % of the speed is 2 % of the range (drag aside), along the line of fire
     assert math.sqrt(speed.cov_nn_m2) == pytest.approx(0.02 * none.impact_ne_m[0], rel=0.05) and speed.cov_ee_m2 == 0
-    pointing = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.0, 0.01), *args)
+    pointing = predict_impact(rocket, (0.0, 0.0, 0.0), (0.0, 0.0, 0.0), LaunchUncertainty(0.0, 0.0, 0.01), air)
     assert math.sqrt(pointing.cov_ee_m2) == pytest.approx(0.01 * none.impact_ne_m[0], rel=0.05)
 
 
@@ -314,3 +315,20 @@ def test_motor_cut_and_rest_keep_the_impulse_and_the_mass():
     assert rest.total_impulse_ns + m.impulse(0.5) == pytest.approx(m.total_impulse_ns, rel=1e-9)
     assert rest.mass(0.0) == pytest.approx(m.mass(0.5)) and rest.mass(9.0) == pytest.approx(m.mass(9.0))
     assert m.after(5.0).total_impulse_ns == 0.0 and m.cut_at(5.0) is m
+
+
+def test_a_motor_driven_rocket_has_a_prediction_and_range_safety_checks_it():
+    sim = _j360(seed=4)
+    t0 = sim.t_us
+    p = sim.predict_impact()
+    assert p is not None and sim.t_us == t0 and 2500.0 < p.impact_ne_m[0] < 3500.0
+    out = sim.launch(0.0)
+    assert out.accepted
+    sim.fly_rocket_in_step = False
+    sim.run_for(0.5)
+    landed = sim.finish_rocket(0.02, 600.0)
+    assert sim.launch_monitor.prediction.mahalanobis(*landed.pos_ned_m[:2]) < 0.5
+    fenced = _j360(seed=4, LNCH_RANGE_CHK=1)
+    _circle_fence(fenced, 2000.0)
+    out = fenced.launch(0.0)
+    assert not out.accepted and out.refusal.code == "range_fence" and fenced.rocket_loaded
