@@ -13,7 +13,7 @@ exactly when the autopilot asks:
 These five inputs are propagated by central differences (a sigma-point
 transform, as a divided-difference filter does): the nominal flight and one pair
 at ±1σ of each input, eleven flights in all: for a ballistic rocket each one call
-of the compiled coast where it is built (0.8 ms for the eleven), for a
+of the compiled coast where it is built (0.2 ms for the eleven), for a
 motor-driven one the powered flight of :mod:`.rocket_flight` from the tube's
 exit at a coarse step (about 50 ms for the eleven).  The impact's mean and 2×2 covariance (north, east) follow;
 the ellipse reported is the region holding :data:`ELLIPSE_PROBABILITY` of a
@@ -37,8 +37,9 @@ from sitl.physics.rocket_flight import RocketBody, free_step
 ELLIPSE_PROBABILITY = 0.95
 #: Its Mahalanobis radius: P(chi2 with 2 degrees of freedom <= k^2) = p  <=>  k^2 = -2 ln(1 - p).
 ELLIPSE_SCALE = math.sqrt(-2.0 * math.log(1.0 - ELLIPSE_PROBABILITY))
-#: The coasts' step (s) and the longest flight followed (s).
-COAST_DT_S = 0.005
+#: The coasts' step (s) and the longest flight followed (s).  RK4 on a smooth arc: at 0.02 s a 60 m/s
+#: launch's impact is within 0.2 mm of a 5 ms step's, at a third of the cost (19 µs a coast).
+COAST_DT_S = 0.02
 COAST_MAX_S = 300.0
 
 

@@ -178,6 +178,9 @@ class Simulation:
         #: fly the rocket with the vehicle, step by step (False: it waits where it left the launcher
         #: until :meth:`finish_rocket`, for a study that only wants its impact: nothing else sees it)
         self.fly_rocket_in_step = True
+        #: predict each launch's impact at ignition (for its report's impact_sigma) even when nothing needs
+        #: it: a motor-driven rocket's prediction costs about 90 ms, a ballistic one's 0.2 ms (always made)
+        self.predict_launches = True
         #: run quiet flight's ticks in C (:mod:`sitl.runtime.quiet`; the same floats as in Python)
         self.batch_ticks = quiet.ENGINE == "c"
         #: the tick whose quiet batch the C loop declined (it runs in Python; -1: none)
@@ -338,10 +341,13 @@ class Simulation:
         if refusal is None:
             refusal = check_launch(speed, settings, self.state, self.rocket_loaded,  # type: ignore[arg-type]  # a Refusal of the settings set refusal: here it is LaunchSettings
                                    self.armed, self.vehicle)
-        prediction = self.predict_impact(speed, settings) if refusal is None else None  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
-        if refusal is None and self.launcher.params.get_int("LNCH_RANGE_CHK") == 1 and self.autopilot is not None:
-            refusal = range_safety.refusal(prediction, self.world.wind_ned_mps, self.autopilot.fence,
-                                           self.autopilot.home_ned, self.launcher.params)
+        ap = self.autopilot
+        range_check = ap is not None and self.launcher.params.get_int("LNCH_RANGE_CHK") == 1
+        predict = refusal is None and (range_check or self.predict_launches or self.vehicle.rocket.motor is None)
+        prediction = self.predict_impact(speed, settings) if predict else None  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
+        if refusal is None and ap is not None and range_check:
+            refusal = range_safety.refusal(prediction, self.world.wind_ned_mps, ap.fence, ap.home_ned,
+                                           self.launcher.params)
         if refusal is not None:
             # Range safety's reasons say "Launch: ..." (as a ground station shows them in one 50-character
             # STATUSTEXT); the others "Launch refused: ...".

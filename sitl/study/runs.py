@@ -67,6 +67,7 @@ def run_one(study: Study, cfg: VehicleConfig, point: int, run: int) -> dict[str,
     row.update({k: inputs[k] for k in sorted(inputs)})
     sim = Simulation(cfg.vehicle, scenario=study.scenario, param_overrides=cfg.param_overrides, seed=seed)
     sim.fly_rocket_in_step = False  # nothing sees the rocket before finish_rocket flies it to its impact
+    sim.predict_launches = False    # a motor-driven rocket's prediction (90 ms) only if range safety needs it
     velocity, launch = apply_inputs(sim, inputs)
     assert velocity is not None  # the study file requires launch.velocity_mps
     sim.run_for(study.settle_s)
