@@ -15,6 +15,9 @@ import math
 from sitl.core.frames import Vec3
 
 LEASH_M = 4.0
+#: Within this of its end (m) a path is done: the carrot snaps to the end and stops (the quiet C loop
+#: is given the same number).
+PATH_END_TOL_M = 1e-3
 
 
 class PathFollower:
@@ -63,7 +66,7 @@ class PathFollower:
         step = self.a_max * dt_s
         self.speed_mps += max(-step, min(step, target - self.speed_mps))
         self.s_m = min(self.length_m, self.s_m + self.speed_mps * dt_s)
-        if self.length_m - self.s_m < 1e-3:
+        if self.length_m - self.s_m < PATH_END_TOL_M:
             self.s_m, self.speed_mps = self.length_m, 0.0
         v = self.speed_mps
         return self.position(), (self.dir[0] * v, self.dir[1] * v, self.dir[2] * v)

@@ -31,7 +31,7 @@
 #define N_EST 32
 #define N_LAND 5
 #define N_LAUNCH 10
-#define N_GUIDED 18
+#define N_GUIDED 19
 #define N_MONITOR 15
 #define N_SOC 12
 #define N_BATTERY (11 + 2 * N_SOC)
@@ -243,7 +243,7 @@ static int tick(Quiet *q, const Fixed *f, int *why)
             double step = a_max * dt;
             q->path_speed += pymax(-step, pymin(step, target - q->path_speed));
             q->path_s = pymin(length, q->path_s + q->path_speed * dt);
-            if (length - q->path_s < 1e-3) {
+            if (length - q->path_s < gd[18]) {
                 q->path_s = length;
                 q->path_speed = 0.0;
             }

@@ -41,9 +41,9 @@ The C call's layouts (µs are integers, -1 is None; the rest floats)::
                    since, recovery's inside-since, path s, path speed, last battery tick
     land (5)       weight N, then land_detector's altitude, speed, time and thrust fraction
     launch (10)    recovering, point (3), tilt before, recovery radius, altitude, speed, tilt, hold
-    guided (18)    on a path, hold point (3), heading, path start (3), direction (3), length,
-                   top speed, acceleration, end (3), leash
-    cascade        gains (42), pid (24), model (28): compiled_cascade.py's; (saturated, collective, spin min)
+    guided (19)    on a path, hold point (3), heading, path start (3), direction (3), length,
+                   top speed, acceleration, end (3), leash, the path's end tolerance
+    cascade        gains (43), pid (24), model (28): compiled_cascade.py's; (saturated, collective, spin min)
     monitor (15)   0 none / 1 tracking / 2 the rocket only, t0, pitch before, launch point N, E,
                    tilt before, launch altitude, recovery radius, altitude, speed, tilt, hold,
                    the observation limit, launch point D, period µs; and its state (6): largest
@@ -69,7 +69,7 @@ from sitl.autopilot.launch_sequence import LaunchPhase
 from sitl.autopilot.autopilot import Autopilot
 from sitl.autopilot.modes import ModeId
 from sitl.autopilot.modes.guided import Guided
-from sitl.autopilot.nav import LEASH_M
+from sitl.autopilot.nav import LEASH_M, PATH_END_TOL_M
 from sitl.core.engines import wants_compiled
 from sitl.physics import battery
 from sitl.physics.battery import BatteryState
@@ -239,9 +239,9 @@ def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
     hold = guided.hold
     if path is not None:
         guided_c = (1.0, *hold, ap.yaw_target, *path.start, *path.dir, path.length_m, path.v_max, path.a_max,
-                    *path.end, LEASH_M)
+                    *path.end, LEASH_M, PATH_END_TOL_M)
     else:
-        guided_c = (0.0, *hold, ap.yaw_target, *(0.0,) * 12, LEASH_M)
+        guided_c = (0.0, *hold, ap.yaw_target, *(0.0,) * 12, LEASH_M, PATH_END_TOL_M)
     gains, pid_state, packed_model, cascade_c = ap.cascade.quiet_layout(ap.model)
     if monitor is not None and not monitor.report.complete:
         monc, mon = monitor.quiet_layout()

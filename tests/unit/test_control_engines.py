@@ -53,6 +53,32 @@ def test_both_engines_give_the_same_throttles_over_a_long_run(default_vehicle):
 
 
 @needs_c
+def test_the_mixers_yaw_bisection_count_comes_from_python(default_vehicle, monkeypatch):
+    """The saturated mixer's bisection count is Python's constant, passed in the gains: changed, the
+    throttles change, and the two engines still agree."""
+    from sitl.autopilot.control import attitude, cascade
+    model = ControlModel.from_vehicle(default_vehicle, True)
+    runs = {}
+    for n in (12, 2):
+        monkeypatch.setattr(attitude, "MIX_YAW_BISECTIONS", n)
+        monkeypatch.setattr(cascade, "MIX_YAW_BISECTIONS", n)
+        py, c = ControlCascade(ParamStore(ALL_PARAMS), use_c=False), ControlCascade(ParamStore(ALL_PARAMS), use_c=True)
+        outs = []
+        for k, t in enumerate(TARGETS):
+            for i in range(400):
+                a = 0.001 * i + k
+                q = quat_from_euler(0.6 * math.sin(a), 0.5 * math.cos(1.3 * a), 2.0 * math.sin(0.2 * a))
+                args = ((5 * math.sin(a), 3 * math.cos(a), -50 + math.sin(2 * a)),
+                        (2 * math.cos(a), -math.sin(a), 0.5), q,
+                        (2 * math.sin(3 * a), -1.5 * math.cos(2 * a), 0.8 * math.sin(a)), model, 0.0025)
+                out_py, out_c = py.update(t, *args), c.update(t, *args)
+                assert out_c == out_py, (n, k, i)
+                outs.append(out_py)
+        runs[n] = outs
+    assert runs[2] != runs[12]
+
+
+@needs_c
 def test_both_engines_fly_the_same_launch(default_vehicle, monkeypatch):
     runs = []
     for use_c in (False, True):
@@ -91,12 +117,12 @@ def test_the_compiled_quiet_loop_is_in_use_where_it_can_be_built():
 
 def test_the_gains_layout_is_one_list_by_name():
     # The C module publishes its layout (CASCADE_GAINS); the packer fills the tuple by name.
-    assert len(engine.GAIN_NAMES) == engine.N_GAINS == 42 and len(set(engine.GAIN_NAMES)) == 42
+    assert len(engine.GAIN_NAMES) == engine.N_GAINS == 43 and len(set(engine.GAIN_NAMES)) == 43
     if engine.ENGINE == "c":
         from sitl.autopilot.control import _cascade
         assert _cascade.GAIN_NAMES == engine.GAIN_NAMES
     values = dict.fromkeys(engine.GAIN_NAMES, 1.0)
-    assert engine.pack_gains(values) == (1.0,) * 42
+    assert engine.pack_gains(values) == (1.0,) * 43
     del values["min_tilt_cos"]
     with pytest.raises(KeyError, match="min_tilt_cos"):
         engine.pack_gains(values)

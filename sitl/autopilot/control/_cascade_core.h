@@ -25,7 +25,7 @@
     X(pos_xy_p) X(pos_z_p) X(accel_xy_mps2) X(accel_z_mps2) X(speed_h_mps) X(speed_up_mps) \
     X(speed_dn_mps) X(angle_max_rad) X(ang_p_roll) X(ang_p_pitch) X(ang_p_yaw) \
     X(rate_max_roll_radps) X(rate_max_pitch_radps) X(rate_max_yaw_radps) X(rate_d_filter_hz) \
-    X(vel_d_filter_hz) X(min_tilt_cos) X(min_up_force_g) X(vel_n_kp) X(vel_n_ki) X(vel_n_kd) \
+    X(vel_d_filter_hz) X(min_tilt_cos) X(min_up_force_g) X(mix_yaw_bisections) X(vel_n_kp) X(vel_n_ki) X(vel_n_kd) \
     X(vel_n_i_max) X(vel_e_kp) X(vel_e_ki) X(vel_e_kd) X(vel_e_i_max) X(vel_d_kp) X(vel_d_ki) \
     X(vel_d_kd) X(vel_d_i_max) X(rate_roll_kp) X(rate_roll_ki) X(rate_roll_kd) X(rate_roll_i_max) \
     X(rate_pitch_kp) X(rate_pitch_ki) X(rate_pitch_kd) X(rate_pitch_i_max) X(rate_yaw_kp) \
@@ -155,7 +155,7 @@ static void attitude_from_accel(const double *a, double yaw, double g, double an
 }
 
 /* attitude.py: mix.  m: model (rotor max thrust at 11, alloc_inv at 12..27 as rows of 4). */
-static int mix(double collective, const double *tau, const double *m, double spin_min, double *out)
+static int mix(double collective, const double *tau, const double *m, double spin_min, int bisections, double *out)
 {
     double t_max = m[11];
     double t_min = t_max * spin_min * spin_min;
@@ -193,7 +193,7 @@ static int mix(double collective, const double *tau, const double *m, double spi
                 d[i] = k * rp[i];
         } else {
             double lo = 0.0, hi = 1.0;
-            for (int it = 0; it < 12; it++) {
+            for (int it = 0; it < bisections; it++) {
                 double mid = 0.5 * (lo + hi), tr[4];
                 for (int i = 0; i < 4; i++)
                     tr[i] = inv[4 * i + 1] * tau[0] + inv[4 * i + 2] * tau[1] + inv[4 * i + 3] * (mid * tau[2]);
@@ -282,7 +282,7 @@ static int cascade_step(const double *t, const double *x, const double *g, doubl
                      I[3] * alpha[0] + I[4] * alpha[1] + I[5] * alpha[2] + (r * hx - p * hz),
                      I[6] * alpha[0] + I[7] * alpha[1] + I[8] * alpha[2] + (p * hy - q * hx)};
     *collective_out = collective;
-    return mix(collective, tau, m, spin_min, thr);
+    return mix(collective, tau, m, spin_min, (int)g[G_mix_yaw_bisections], thr);
 }
 
 #endif

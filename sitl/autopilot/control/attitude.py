@@ -74,6 +74,9 @@ def _quat_from_axes(xb: Vec3, yb: Vec3, zb: Vec3) -> Quat:
 
 #: The thrust never points down: the asked-for specific force keeps at least this fraction of g upward.
 MIN_UP_FORCE_G = 0.1
+#: A saturated mix keeps as much yaw as fits, found by bisecting the yaw share this many times (to
+#: 1/4096 of the yaw asked; the compiled cascade gets the same count in its gains).
+MIX_YAW_BISECTIONS = 12
 
 
 def attitude_from_accel(accel_ned: Vec3, yaw_rad: float, g: float, angle_max_rad: float) -> tuple[Quat, Vec3]:
@@ -200,7 +203,7 @@ def mix(collective_n: float, torque_frd_nm: Vec3, model: ControlModel,
         else:
             # Keep as much yaw as fits: bisect the yaw share.
             lo, hi = 0.0, 1.0
-            for _ in range(12):
+            for _ in range(MIX_YAW_BISECTIONS):
                 mid = 0.5 * (lo + hi)
                 trial = diff(tx, ty, mid * tz)
                 if max(trial) - min(trial) <= span:

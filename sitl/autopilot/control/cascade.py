@@ -19,6 +19,7 @@ from typing import Sequence
 from sitl.autopilot.control import compiled_cascade as engine
 from sitl.autopilot.control.attitude import (
     MIN_UP_FORCE_G,
+    MIX_YAW_BISECTIONS,
     AttitudeController,
     attitude_from_accel,
     collective_thrust,
@@ -79,7 +80,7 @@ class ControlCascade:
                   "rate_max_roll_radps": ac.rate_max_radps[0], "rate_max_pitch_radps": ac.rate_max_radps[1],
                   "rate_max_yaw_radps": ac.rate_max_radps[2], "rate_d_filter_hz": ac.rate_pid[0].d_filter_hz,
                   "vel_d_filter_hz": pc.vel_pid[0].d_filter_hz, "min_tilt_cos": MIN_TILT_COS,
-                  "min_up_force_g": MIN_UP_FORCE_G}
+                  "min_up_force_g": MIN_UP_FORCE_G, "mix_yaw_bisections": MIX_YAW_BISECTIONS}
         for group, pid in zip(("vel_n", "vel_e", "vel_d", "rate_roll", "rate_pitch", "rate_yaw"),
                               (*pc.vel_pid, *ac.rate_pid)):
             values.update({f"{group}_kp": pid.kp, f"{group}_ki": pid.ki, f"{group}_kd": pid.kd,

@@ -39,6 +39,7 @@ GAIN_NAMES: tuple[str, ...] = (
     "pos_xy_p", "pos_z_p", "accel_xy_mps2", "accel_z_mps2", "speed_h_mps", "speed_up_mps", "speed_dn_mps",
     "angle_max_rad", "ang_p_roll", "ang_p_pitch", "ang_p_yaw", "rate_max_roll_radps", "rate_max_pitch_radps",
     "rate_max_yaw_radps", "rate_d_filter_hz", "vel_d_filter_hz", "min_tilt_cos", "min_up_force_g",
+    "mix_yaw_bisections",
     *(f"{group}_{field}" for group in ("vel_n", "vel_e", "vel_d", "rate_roll", "rate_pitch", "rate_yaw")
       for field in _PID_FIELDS),
 )
