@@ -388,22 +388,26 @@ class Simulation:
                                     range_safety.uncertainty(self.launcher.params), lambda: self._tube_rollout(tube))
 
     def _tube_rollout(self, settings: LaunchSettings) -> range_safety.TubeExit | None:
-        """A motor-driven rocket's tube phase flown in a copy of this simulation (this one unchanged): the
-        rocket at the muzzle, the muzzle's velocity and the exit's time after ignition; None if it cannot
-        leave.  About 90 ms for a J360 (the copy, the tube's load, the ticks to the exit)."""
-        twin = copy.deepcopy(self)
-        twin.fly_rocket_in_step = False
+        """A motor-driven rocket's tube phase flown in a copy of this simulation (this one unchanged).
+        About 90 ms for a J360 (the copy, the tube's load, the ticks to the exit)."""
+        return copy.deepcopy(self).fly_tube_phase(settings)
+
+    def fly_tube_phase(self, settings: LaunchSettings) -> range_safety.TubeExit | None:
+        """Light the motor now and fly to the rocket's exit from the tube: the rocket at the muzzle, the
+        muzzle's velocity and the exit's time after ignition; None if it cannot leave.  It changes this
+        simulation (no events or faults count): the impact prediction calls it on a copy."""
+        self.fly_rocket_in_step = False
         try:
-            twin._separate(None, settings, FaultDraw("ok"), None)
+            self._separate(None, settings, FaultDraw("ok"), None)
         except ValueError:   # the motor cannot push the rocket out of the tube
             return None
-        exit_us = twin._tube_exit_us
+        exit_us = self._tube_exit_us
         if exit_us is None:
             return None
-        twin.step(-(-(exit_us - twin.t_us) // twin.dt_us))
-        if twin.rocket is None:
+        self.step(-(-(exit_us - self.t_us) // self.dt_us))
+        if self.rocket is None:
             return None
-        return twin.rocket, twin._muzzle_vel, (twin._rocket_t_us - twin._ignition_us) * 1e-6
+        return self.rocket, self._muzzle_vel, (self._rocket_t_us - self._ignition_us) * 1e-6
 
     def _separate(self, speed: float | None, settings: LaunchSettings, fault: FaultDraw,
                   prediction: ImpactPrediction | None, vehicle: VehicleParams | None = None) -> LaunchOutcome:
