@@ -68,13 +68,15 @@ def test_a_ground_station_sees_the_predicted_impact_move_with_wind_and_heading_a
     # Fire, and read where the rocket came down: inside the ellipse predicted just before.
     assert c.launch(60.0) == MAV.MAV_RESULT_ACCEPTED
     report: dict[str, float] = {}
-    while "LR_IMPN" not in report:
-        m = c.recv("NAMED_VALUE_FLOAT", 30.0, lambda m: m.name in ("LR_IMPN", "LR_IMPE"))
-        assert m is not None, "no rocket impact reported"
+    names = ("LR_IMPN", "LR_IMPE", "LR_PREDN", "LR_PREDE", "LR_ISIG")
+    while not all(n in report for n in names):
+        m = c.recv("NAMED_VALUE_FLOAT", 30.0, lambda m: m.name in names)
+        assert m is not None, f"the launch report's impact figures are incomplete: {report}"
         report[m.name] = m.value
-    if "LR_IMPE" not in report:
-        report["LR_IMPE"] = c.recv("NAMED_VALUE_FLOAT", 5.0, lambda m: m.name == "LR_IMPE").value
     assert _inside(east, report["LR_IMPN"], report["LR_IMPE"]) < 1.0
+    # the report's own prediction, made at ignition, is the one shown just before
+    assert (report["LR_PREDN"], report["LR_PREDE"]) == pytest.approx((east["IMP_N"], east["IMP_E"]), abs=2.0)
+    assert 0.0 <= report["LR_ISIG"] < 2.45
     assert c.recv("ADSB_VEHICLE", 2.5, lambda m: m.callsign == "IMPACT") is None   # no rocket, no prediction
 
 

@@ -18,6 +18,8 @@ Launch report names (NAMED_VALUE_FLOAT, SI units, degrees for angles)::
     LR_ALTLOSS largest altitude loss (m)      LR_DRIFT  largest horizontal drift (m)
     LR_RECOV   recovery time (s; -1 not recovered)
     LR_IMPN, LR_IMPE   the rocket's impact point, NED from home (m; sent once known)
+    LR_PREDN, LR_PREDE the impact predicted at ignition (m; see docs/launch-safety.md), and
+    LR_ISIG            where the rocket landed, in standard deviations of that prediction
     LR_CRASH   1 if the vehicle crashed (see the STATUSTEXT for why)
     LR_TUBE_T, LR_PEAKF   a motor launch: time in the tube (s), the motor's largest thrust there (N)
     LR_JVEH    the impulse the launcher gave the vehicle (N·s)
@@ -27,6 +29,7 @@ Launch report names (NAMED_VALUE_FLOAT, SI units, degrees for angles)::
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from sitl.autopilot.events import (
@@ -58,6 +61,10 @@ def launch_report_messages(ctx: Stamped, report: Any) -> list[Any]:
               ("LR_RECOV", r.recovery_time_s if r.recovery_time_s is not None else -1.0)]
     if r.rocket_impact_ned_m is not None:
         values += [("LR_IMPN", r.rocket_impact_ned_m[0]), ("LR_IMPE", r.rocket_impact_ned_m[1])]
+    if r.predicted_impact_ne_m is not None:
+        values += [("LR_PREDN", r.predicted_impact_ne_m[0]), ("LR_PREDE", r.predicted_impact_ne_m[1])]
+    if r.impact_sigma is not None and math.isfinite(r.impact_sigma):
+        values.append(("LR_ISIG", r.impact_sigma))
     values.append(("LR_CRASH", 1.0 if r.crashed else 0.0))
     if r.tube_exit_s is not None:
         values += [("LR_TUBE_T", r.tube_exit_s), ("LR_PEAKF", r.tube_peak_thrust_n or 0.0),
