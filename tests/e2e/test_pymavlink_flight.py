@@ -43,7 +43,8 @@ def test_arm_takeoff_mission_launch_energy_rocket_land(simulator):
         if t == "MISSION_ITEM_REACHED":
             seen["reached"].add(m.seq)
         elif t == "NAMED_VALUE_FLOAT":
-            (seen["report"] if m.name.startswith("LR_") else seen["energy"])[m.name] = m.value
+            if m.name.startswith(("LR_", "E_")):   # (IMP_*: the predicted impact, docs/launch-safety.md)
+                (seen["report"] if m.name.startswith("LR_") else seen["energy"])[m.name] = m.value
         elif t == "STATUSTEXT":
             seen["texts"].append(m.text)
         elif t == "GLOBAL_POSITION_INT":
