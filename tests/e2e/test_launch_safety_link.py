@@ -16,7 +16,7 @@ from sitl.core.geo import GeoPoint, LocalFrame
 from sitl.mavlink.dialect import MAV
 from helpers.mavproxy import MavProxy
 
-from sitl.mavlink.client import free_udp_port, mission_item, spawn_simulator
+from sitl.mavlink.client import ClientError, free_udp_port, mission_item, spawn_simulator
 
 pytestmark = pytest.mark.e2e
 
@@ -131,3 +131,41 @@ def test_mavproxy_tracks_the_predicted_impact_as_an_adsb_object():
         sp.stop()
     sp.assert_clean()
     sp.discard_log()
+
+
+def test_a_hundred_seeded_launches_land_inside_the_ellipse_the_ground_station_was_shown(simulator):
+    """The README's figure, through the link: for each launch the wind is set (0-8 m/s, any direction),
+    the prediction a ground station shows is read, the launch is fired, and the rocket's real impact
+    (LR_IMPN, LR_IMPE) is compared with that ellipse.  The launcher scatters the speed by 2 % and the
+    pointing by 1 deg (SIM_LNCH_*), as LNCH_PRED_* assume; the simulator is seeded."""
+    import numpy as np
+
+    c = simulator("--scenario", "hover50", "--seed", "2024", "--param", "SIM_LNCH_VSD=2", "--param", "SIM_LNCH_PNT=1")
+    rng = np.random.default_rng(24)
+    inside = 0
+    for n in range(100):
+        assert c.reset(2) == MAV.MAV_RESULT_ACCEPTED   # hover50 again, a rocket loaded
+        _set(c, "SIM_WIND_SPD", float(rng.uniform(0.0, 8.0)))
+        _set(c, "SIM_WIND_DIR", float(rng.uniform(0.0, 360.0)))
+        shown = _prediction(c)
+        shown = _prediction(c)   # one made after the wind took hold
+        assert c.launch(60.0) == MAV.MAV_RESULT_ACCEPTED, n
+        impact: dict[str, float] = {}
+        while len(impact) < 2:
+            m = c.recv("NAMED_VALUE_FLOAT", 30.0, lambda m: m.name in ("LR_IMPN", "LR_IMPE"))
+            assert m is not None, f"launch {n}: no impact reported"
+            impact[m.name] = m.value
+        inside += _inside(shown, impact["LR_IMPN"], impact["LR_IMPE"]) <= 1.0
+    print(f"{inside} of 100 rockets landed inside the ellipse shown before their launch")
+    assert 90 <= inside < 100, inside
+
+
+def _set(c, name: str, value: float) -> None:
+    """PARAM_SET until echoed: at full speed the telemetry can crowd out one echo on the socket."""
+    for _ in range(3):
+        try:
+            assert c.param_set(name, value) == pytest.approx(value, abs=1e-4)
+            return
+        except ClientError:
+            continue
+    raise AssertionError(f"{name} was never echoed")
