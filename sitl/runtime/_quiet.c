@@ -26,13 +26,9 @@
 #include "autopilot/_estimator_core.h"
 #include "autopilot/control/_cascade_core.h"
 #include "physics/_kernel_core.h"
+#include "runtime/_quiet_layouts.h"
 
-#define N_SENSORS 17
 #define N_EST 32
-#define N_LAND 5
-#define N_LAUNCH 10
-#define N_GUIDED 19
-#define N_MONITOR 15
 #define N_SOC 12
 #define N_BATTERY (11 + 2 * N_SOC)
 #define RAD_TO_DEG (180.0 / M_PI)
@@ -122,8 +118,8 @@ static int tick(Quiet *q, const Fixed *f, int *why)
         drag(q->x, fw, e9, f->c, fw);
     double sf[3] = {fw[0] * f->c[0], fw[1] * f->c[0], fw[2] * f->c[0]};
     const double *th = q->throttle;
-    int noisy = (s[0] > 0.0 || s[1] > 0.0) && (th[0] + th[1] + th[2] + th[3]) * 0.25 > s[2];
-    int need = (noisy ? 6 : 0) + (s[9] > 0.0 ? 3 : 0) + (s[10] != 0.0 && s[11] > 0.0 ? 1 : 0);
+    int noisy = (s[SE_accel_sd_mps2] > 0.0 || s[SE_gyro_sd_radps] > 0.0) && (th[0] + th[1] + th[2] + th[3]) * 0.25 > s[SE_noise_throttle];
+    int need = (noisy ? 6 : 0) + (s[SE_compass_sd_gauss] > 0.0 ? 3 : 0) + (s[SE_baro_on] != 0.0 && s[SE_baro_sd_m] > 0.0 ? 1 : 0);
     if (q->noise_i + need > PyList_GET_SIZE(f->noise)) {
         *why = STOP_NOISE;
         return 0;
@@ -132,25 +128,25 @@ static int tick(Quiet *q, const Fixed *f, int *why)
     if (noisy) {
         double n[6];
         for (int i = 0; i < 6; i++) n[i] = next_normal(f->noise, &q->noise_i);
-        for (int i = 0; i < 3; i++) q->imu[i] = sf[i] + s[3 + i] + s[0] * n[i];
-        for (int i = 0; i < 3; i++) q->imu[3 + i] = om[i] + s[6 + i] + s[1] * n[3 + i];
+        for (int i = 0; i < 3; i++) q->imu[i] = sf[i] + s[SE_accel_bias_x + i] + s[SE_accel_sd_mps2] * n[i];
+        for (int i = 0; i < 3; i++) q->imu[3 + i] = om[i] + s[SE_gyro_bias_x + i] + s[SE_gyro_sd_radps] * n[3 + i];
     } else {
-        for (int i = 0; i < 3; i++) q->imu[i] = sf[i] + s[3 + i];
-        for (int i = 0; i < 3; i++) q->imu[3 + i] = om[i] + s[6 + i];
+        for (int i = 0; i < 3; i++) q->imu[i] = sf[i] + s[SE_accel_bias_x + i];
+        for (int i = 0; i < 3; i++) q->imu[3 + i] = om[i] + s[SE_gyro_bias_x + i];
     }
     {
-        double w = q->x[6], x = q->x[7], y = q->x[8], z = q->x[9], a = s[14], b = s[15], c = s[16];
+        double w = q->x[6], x = q->x[7], y = q->x[8], z = q->x[9], a = s[SE_field_n_gauss], b = s[SE_field_e_gauss], c = s[SE_field_d_gauss];
         q->mag[0] = (1 - 2 * (y * y + z * z)) * a + 2 * (x * y + w * z) * b + 2 * (x * z - w * y) * c;
         q->mag[1] = 2 * (x * y - w * z) * a + (1 - 2 * (x * x + z * z)) * b + 2 * (y * z + w * x) * c;
         q->mag[2] = 2 * (x * z + w * y) * a + 2 * (y * z - w * x) * b + (1 - 2 * (x * x + y * y)) * c;
-        if (s[9] > 0.0)
-            for (int i = 0; i < 3; i++) q->mag[i] = q->mag[i] + s[9] * next_normal(f->noise, &q->noise_i);
+        if (s[SE_compass_sd_gauss] > 0.0)
+            for (int i = 0; i < 3; i++) q->mag[i] = q->mag[i] + s[SE_compass_sd_gauss] * next_normal(f->noise, &q->noise_i);
     }
-    int baro_on = s[10] != 0.0;
+    int baro_on = s[SE_baro_on] != 0.0;
     if (baro_on) {
-        double alt = s[13] - q->x[2];
-        double normal = s[11] > 0.0 ? next_normal(f->noise, &q->noise_i) : 0.0;
-        q->baro[0] = alt + s[12] + s[11] * normal;
+        double alt = s[SE_home_alt_m] - q->x[2];
+        double normal = s[SE_baro_sd_m] > 0.0 ? next_normal(f->noise, &q->noise_i) : 0.0;
+        q->baro[0] = alt + s[SE_baro_glitch_m] + s[SE_baro_sd_m] * normal;
         q->baro[1] = alt;
     }
     memcpy(q->truth_x, q->x, sizeof q->x);
@@ -196,11 +192,11 @@ static int tick(Quiet *q, const Fixed *f, int *why)
         const double *ld = f->land;
         double alt = -pos[2];
         double speed = sqrt(vel[0] * vel[0] + vel[1] * vel[1] + vel[2] * vel[2]);
-        int low_thrust = q->collective < ld[4] * ld[0];
-        if (alt < ld[1] && speed < ld[2] && low_thrust) {
+        int low_thrust = q->collective < ld[LD_thrust_fraction] * ld[LD_weight_n];
+        if (alt < ld[LD_alt_m] && speed < ld[LD_speed_mps] && low_thrust) {
             if (q->land_since < 0.0)
                 q->land_since = (double)t;
-            if (((double)t - q->land_since) * 1e-6 >= ld[3]) {
+            if (((double)t - q->land_since) * 1e-6 >= ld[LD_time_s]) {
                 *why = STOP_AUTOPILOT; /* a touchdown: the mode and the events are Python's */
                 return 0;
             }
@@ -209,13 +205,13 @@ static int tick(Quiet *q, const Fixed *f, int *why)
         }
     }
     /* launch.py LaunchSequencer.update, recovering */
-    if (la[0] != 0.0) {
-        if (!within_recovery(pos, vel, att, la + 1, la[4], la + 5)) {
+    if (la[LA_recovering] != 0.0) {
+        if (!within_recovery(pos, vel, att, la + LA_point_n, la[LA_tilt0_deg], la + LA_radius_m)) {
             q->inside_since = -1.0;
         } else {
             if (q->inside_since < 0.0)
                 q->inside_since = (double)t;
-            if (((double)t - q->inside_since) * 1e-6 >= la[9]) {
+            if (((double)t - q->inside_since) * 1e-6 >= la[LA_hold_s]) {
                 *why = STOP_AUTOPILOT; /* recovered: the status text is Python's */
                 return 0;
             }
@@ -223,9 +219,9 @@ static int tick(Quiet *q, const Fixed *f, int *why)
     }
     /* modes/guided.py Guided.update: hold, or nav.py PathFollower.update */
     double *tg = q->target;
-    if (gd[0] != 0.0) {
-        const double *start = gd + 5, *dir = gd + 8, *end = gd + 14;
-        double length = gd[11], v_max = gd[12], a_max = gd[13];
+    if (gd[GD_on_path] != 0.0) {
+        const double *start = gd + GD_start_n, *dir = gd + GD_dir_n, *end = gd + GD_end_n;
+        double length = gd[GD_length_m], v_max = gd[GD_v_max_mps], a_max = gd[GD_a_max_mps2];
         if (q->path_s >= length) {
             for (int i = 0; i < 3; i++) {
                 tg[i] = end[i];
@@ -238,12 +234,12 @@ static int tick(Quiet *q, const Fixed *f, int *why)
             double lag = sqrt(d0 * d0 + d1 * d1 + d2 * d2);
             double remaining = length - sm;
             double target = pymin(v_max, sqrt(2.0 * a_max * remaining));
-            if (lag > gd[17])
+            if (lag > gd[GD_leash_m])
                 target = 0.0;
             double step = a_max * dt;
             q->path_speed += pymax(-step, pymin(step, target - q->path_speed));
             q->path_s = pymin(length, q->path_s + q->path_speed * dt);
-            if (length - q->path_s < gd[18]) {
+            if (length - q->path_s < gd[GD_end_tol_m]) {
                 q->path_s = length;
                 q->path_speed = 0.0;
             }
@@ -258,12 +254,12 @@ static int tick(Quiet *q, const Fixed *f, int *why)
         }
     } else {
         for (int i = 0; i < 3; i++) {
-            tg[i] = gd[1 + i];
+            tg[i] = gd[GD_hold_n + i];
             tg[3 + i] = 0.0;
         }
     }
     /* control/cascade.py ControlCascade.update (engine.py's layouts) */
-    double t16[N_TARGET] = {0.0, 0.0, tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], 0.0, 0.0, 1.0, gd[4], 0.0,
+    double t16[N_TARGET] = {0.0, 0.0, tg[0], tg[1], tg[2], tg[3], tg[4], tg[5], 0.0, 0.0, 1.0, gd[GD_heading_rad], 0.0,
                             NAN, NAN, NAN};
     double x13[N_STATE] = {pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], att[0], att[1], att[2], att[3],
                            rates[0], rates[1], rates[2]};
@@ -352,34 +348,34 @@ static int add_history(Rows *sens, Rows *est, const Quiet *n, const double *est_
 static int monitor_look(Quiet *q, const Fixed *f)
 {
     const double *mc = f->monc;
-    double elapsed = (double)(q->t_us - (long long)mc[1]) * 1e-6;
-    if (mc[0] == 1.0) {
+    double elapsed = (double)(q->t_us - (long long)mc[MO_t0_us]) * 1e-6;
+    if (mc[MO_mode] == 1.0) {
         const double *x = q->x, *qq = q->x + 6;
         double sp = 2.0 * (qq[0] * qq[2] - qq[3] * qq[1]);
         double pitch = fabs(sp) >= 1.0 ? copysign(M_PI / 2.0, sp) : asin(sp);
         double m[6];
         memcpy(m, q->mon, sizeof m);
-        m[0] = pymax(m[0], fabs(pitch - mc[2]) * RAD_TO_DEG);
+        m[0] = pymax(m[0], fabs(pitch - mc[MO_pitch0_rad]) * RAD_TO_DEG);
         m[1] = pymax(m[1], tilt_deg(qq));
-        double dn = x[0] - mc[3], de = x[1] - mc[4];
+        double dn = x[0] - mc[MO_point_n], de = x[1] - mc[MO_point_e];
         m[2] = pymax(m[2], sqrt(dn * dn + de * de));
-        double alt_err = -x[2] - mc[6];
+        double alt_err = -x[2] - mc[MO_launch_alt_m];
         m[3] = pymax(m[3], -alt_err);
         m[4] = pymax(m[4], alt_err);
-        double pos0[3] = {mc[3], mc[4], mc[13]};
-        if (!within_recovery(x, x + 3, qq, pos0, mc[5], mc + 7)) {
+        double pos0[3] = {mc[MO_point_n], mc[MO_point_e], mc[MO_point_d]};
+        if (!within_recovery(x, x + 3, qq, pos0, mc[MO_tilt0_deg], mc + MO_radius_m)) {
             m[5] = -1.0;
         } else if (m[5] < 0.0) {
             m[5] = (double)q->t_us;
-        } else if (((double)q->t_us - m[5]) * 1e-6 >= mc[11]) {
+        } else if (((double)q->t_us - m[5]) * 1e-6 >= mc[MO_hold_s]) {
             return 0;
         }
-        if (elapsed > mc[12])
+        if (elapsed > mc[MO_limit_s])
             return 0;
         memcpy(q->mon, m, sizeof m);
         return 1;
     }
-    return elapsed > mc[12] ? 0 : 1;
+    return elapsed > mc[MO_limit_s] ? 0 : 1;
 }
 
 /* The kernel's x (13) and the rotor speeds (4) as one 17-vector (the Python side's state layout). */
@@ -515,7 +511,7 @@ static PyObject *run(Quiet q, Fixed *fp, Rows *sens, Rows *est)
 {
     const Fixed f = *fp;
     const double *shift = f.estc + 28;
-    int monitor_on = f.monc[0] != 0.0;
+    int monitor_on = f.monc[MO_mode] != 0.0;
     long long steps = 0, ticks = 0;
     int why = STOP_STEPS;
     while (steps < f.max_steps) {
@@ -621,7 +617,7 @@ static PyObject *run(Quiet q, Fixed *fp, Rows *sens, Rows *est)
             }
             long long due = n.next_control_us;
             while (due <= n.t_us)
-                due += (long long)f.monc[14];
+                due += (long long)f.monc[MO_period_us];
             n.monitor_due_us = due;
             q = n;
         }
@@ -647,7 +643,57 @@ static struct PyModuleDef module = {PyModuleDef_HEAD_INIT, "_quiet",
                                     "Quiet flight in one call (sitl.runtime.quiet; the Python loop is the reference).",
                                     -1, methods};
 
+/* One layout's names as a tuple of str (NULL on failure). */
+static PyObject *names_tuple(const char *const *names, Py_ssize_t n)
+{
+    PyObject *t = PyTuple_New(n);
+    if (t == NULL)
+        return NULL;
+    for (Py_ssize_t i = 0; i < n; i++) {
+        PyObject *u = PyUnicode_FromString(names[i]);
+        if (u == NULL) {
+            Py_DECREF(t);
+            return NULL;
+        }
+        PyTuple_SET_ITEM(t, i, u);
+    }
+    return t;
+}
+
 PyMODINIT_FUNC PyInit__quiet(void)
 {
-    return PyModule_Create(&module);
+    PyObject *m = PyModule_Create(&module);
+    if (m == NULL)
+        return NULL;
+    /* The constant blocks' layouts by name (_quiet_layouts.h): quiet.py checks them against its own. */
+#define X(name) #name,
+    static const char *const sensors[] = {QUIET_SENSORS(X)}, *const land[] = {QUIET_LAND(X)},
+                             *const launch[] = {QUIET_LAUNCH(X)}, *const guided[] = {QUIET_GUIDED(X)},
+                             *const monitor[] = {QUIET_MONITOR(X)};
+#undef X
+    struct { const char *key; const char *const *names; Py_ssize_t n; } blocks[] = {
+        {"sensors", sensors, N_SENSORS}, {"land", land, N_LAND}, {"launch", launch, N_LAUNCH},
+        {"guided", guided, N_GUIDED}, {"monitor", monitor, N_MONITOR},
+    };
+    PyObject *d = PyDict_New();
+    if (d == NULL) {
+        Py_DECREF(m);
+        return NULL;
+    }
+    for (size_t i = 0; i < sizeof blocks / sizeof blocks[0]; i++) {
+        PyObject *t = names_tuple(blocks[i].names, blocks[i].n);
+        if (t == NULL || PyDict_SetItemString(d, blocks[i].key, t) < 0) {
+            Py_XDECREF(t);
+            Py_DECREF(d);
+            Py_DECREF(m);
+            return NULL;
+        }
+        Py_DECREF(t);
+    }
+    if (PyModule_AddObject(m, "LAYOUTS", d) < 0) {
+        Py_DECREF(d);
+        Py_DECREF(m);
+        return NULL;
+    }
+    return m;
 }

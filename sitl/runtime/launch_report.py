@@ -24,6 +24,7 @@ from sitl.physics.impact_prediction import ImpactPrediction
 from sitl.physics.launch_physics import Separation
 from sitl.physics.model import VehicleState
 from sitl.physics.rocket_ballistic import RocketState
+from sitl.runtime import quiet_layouts
 from sitl.runtime.touchdown import Touchdown
 
 #: stop watching this long after the launch if nothing else ended the report
@@ -167,15 +168,15 @@ class LaunchMonitor:
 
     # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
     def quiet_layout(self) -> tuple[tuple[float, ...], tuple[float, ...]]:
-        """The C loop's monitor block: its constants (15: 2 the rocket only / 1 tracking, t0, pitch
-        before, launch point N, E, tilt before, launch altitude, the recovery radius, altitude,
-        speed, tilt and hold, the observation limit, launch point D, period µs) and its state (6:
-        largest pitch excursion, tilt, drift, height loss, gain, hold start; -1: none)."""
+        """The C loop's monitor block: its constants (:data:`.quiet_layouts.MONITOR`, by name) and its
+        state (6: largest pitch excursion, tilt, drift, height loss, gain, hold start; -1: none)."""
         r, p0 = self.report, self._pos0
-        constants = (2.0 if self._vehicle_done else 1.0, float(self.t0_us), self._pitch0, p0[0], p0[1], self._tilt0,
-                     r.launch_altitude_m, launch_rules.RECOVERY_RADIUS_M, launch_rules.RECOVERY_ALT_M,
-                     launch_rules.RECOVERY_SPEED_MPS, launch_rules.RECOVERY_TILT_DEG, RECOVERY_HOLD_S,
-                     OBSERVATION_LIMIT_S, p0[2], float(MONITOR_PERIOD_US))
+        constants = quiet_layouts.pack("monitor", {
+            "mode": 2.0 if self._vehicle_done else 1.0, "t0_us": self.t0_us, "pitch0_rad": self._pitch0,
+            **quiet_layouts.vector("point", p0), "tilt0_deg": self._tilt0, "launch_alt_m": r.launch_altitude_m,
+            "radius_m": launch_rules.RECOVERY_RADIUS_M, "alt_m": launch_rules.RECOVERY_ALT_M,
+            "speed_mps": launch_rules.RECOVERY_SPEED_MPS, "tilt_deg": launch_rules.RECOVERY_TILT_DEG,
+            "hold_s": RECOVERY_HOLD_S, "limit_s": OBSERVATION_LIMIT_S, "period_us": MONITOR_PERIOD_US})
         state = (r.max_pitch_excursion_deg, r.max_tilt_deg, r.max_drift_m, r.max_altitude_loss_m,
                  r.max_altitude_gain_m, -1.0 if self._hold_start_us is None else float(self._hold_start_us))
         return constants, state

@@ -32,22 +32,19 @@ The C call's layouts (µs are integers, -1 is None; the rest floats)::
                    (3), the kernel's constants (44) and the rotors' top speed
     battery (35)   consumed mAh, voltage, current, k_m, capacity mAh, cells, efficiency,
                    avionics A, R, voltage scale, period µs, the cell curve (12 SOC, 12 V)
-    sensors (17)   accel σ, gyro σ (rad/s), noise throttle, accel bias (3), gyro bias (3),
-                   compass σ, baro on, baro σ, baro glitch, home altitude, earth field (3)
+    sensors (17)   by name: quiet_layouts.SENSORS (the X-macros of _quiet_layouts.h give C the same
+                   names; a build whose names differ is refused at import)
     noise          the sensor suite's list of drawn normals (read from the index on)
     estimator (32) on, x (14), GPS acceleration (3), g, KP_TILT, KP_YAW, KI_BIAS, tilt trust,
                    field heading, baro reference, BARO_K1..K3, the history's shift (4)
     carried (12)   estimator rates (3), acceleration (3), baro innovation; land detector's
                    since, recovery's inside-since, path s, path speed, last battery tick
-    land (5)       weight N, then land_detector's altitude, speed, time and thrust fraction
-    launch (10)    recovering, point (3), tilt before, recovery radius, altitude, speed, tilt, hold
-    guided (19)    on a path, hold point (3), heading, path start (3), direction (3), length,
-                   top speed, acceleration, end (3), leash, the path's end tolerance
+    land (5)       by name: quiet_layouts.LAND
+    launch (10)    by name: quiet_layouts.LAUNCH
+    guided (19)    by name: quiet_layouts.GUIDED
     cascade        gains (43), pid (24), model (28): compiled_cascade.py's; (saturated, collective, spin min)
-    monitor (15)   0 none / 1 tracking / 2 the rocket only, t0, pitch before, launch point N, E,
-                   tilt before, launch altitude, recovery radius, altitude, speed, tilt, hold,
-                   the observation limit, launch point D, period µs; and its state (6): largest
-                   pitch excursion, tilt, drift, height loss, gain, hold start
+    monitor (15)   by name: quiet_layouts.MONITOR; and its state (6): largest pitch excursion,
+                   tilt, drift, height loss, gain, hold start
     hooks          wind(t, altitude, airspeed) -> (N, E, D, held until); rocket(t) -> next due
 
 It returns three things: the batch's history rows as ``bytes`` of doubles, the sensors' (t,
@@ -76,8 +73,8 @@ from sitl.physics.battery import BatteryState
 from sitl.physics.model import QuadModel, VehicleState
 from sitl.physics.vehicle_params import VehicleParams
 from sitl.physics.rocket_ballistic import RocketState
-from sitl.physics.sensors import MAG_NED_GAUSS, BaroReading, ImuReading, Readings
-from sitl.runtime import launch_report
+from sitl.physics.sensors import BaroReading, ImuReading, Readings
+from sitl.runtime import launch_report, quiet_layouts
 from sitl.runtime.launch_report import LaunchMonitor
 from sitl.runtime.launcher import Launcher
 from sitl.runtime.sensor_suite import SensorSuite
@@ -126,10 +123,15 @@ quiet_ticks: Any = None
 ENGINE = "off"
 if wants_compiled("QUIET"):
     try:
+        from sitl.runtime._quiet import LAYOUTS as _C_LAYOUTS
         from sitl.runtime._quiet import quiet_ticks  # type: ignore[no-redef]  # noqa: F811 - the compiled loop
         ENGINE = "c"
     except ImportError:  # not built (no compiler at install time): every tick runs in Python
         pass
+
+if ENGINE == "c" and dict(_C_LAYOUTS) != quiet_layouts.LAYOUTS:
+    raise ImportError("the compiled quiet loop's layouts differ from sitl/runtime/quiet_layouts.py: "
+                      f"{dict(_C_LAYOUTS)} against {quiet_layouts.LAYOUTS} (rebuild: pip install -e .)")
 
 #: None in the C layouts' times and time stamps.
 NONE = -1
@@ -216,7 +218,7 @@ def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
              held, next_battery, monitor_due, ap.now_us, NONE if rocket_due is None else rocket_due, noise_i)
     s = sim.state
     state = (*s.pos_ned_m, *s.vel_ned_mps, *s.q_wxyz, *s.omega_frd_radps, *s.rotor_radps)
-    sens = (*sensors.quiet_constants(), *MAG_NED_GAUSS)
+    sens = sensors.quiet_constants()
     estc = est.quiet_layout(estimating)
     guided = ap.mode
     assert isinstance(guided, Guided)
@@ -229,24 +231,32 @@ def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
                  bp.capacity_mah, float(bp.cells), bp.power_efficiency, bp.avionics_current_a,
                  bp.internal_resistance_ohm, world.battery_scale, float(sim.battery_period_us), *battery.CELL_CURVE[0],
                  *battery.CELL_CURVE[1])
-    land = (ap.model.weight_n, land_detector.LAND_DETECT_ALT_M, land_detector.LAND_DETECT_SPEED_MPS,
-            land_detector.LAND_DETECT_S, land_detector.LOW_THRUST_FRACTION)
+    land = quiet_layouts.pack("land", {
+        "weight_n": ap.model.weight_n, "alt_m": land_detector.LAND_DETECT_ALT_M,
+        "speed_mps": land_detector.LAND_DETECT_SPEED_MPS, "time_s": land_detector.LAND_DETECT_S,
+        "thrust_fraction": land_detector.LOW_THRUST_FRACTION})
     seq = ap.launch
     recovering = seq.phase is LaunchPhase.RECOVERING
     point = seq.point if recovering and seq.point is not None else (0.0, 0.0, 0.0)
-    launch_c = (1.0 if recovering else 0.0, *point, seq.tilt0_deg, launch.RECOVERY_RADIUS_M, launch.RECOVERY_ALT_M,
-                launch.RECOVERY_SPEED_MPS, launch.RECOVERY_TILT_DEG, launch.RECOVERY_HOLD_S)
+    launch_c = quiet_layouts.pack("launch", {
+        "recovering": 1.0 if recovering else 0.0, **quiet_layouts.vector("point", point), "tilt0_deg": seq.tilt0_deg,
+        "radius_m": launch.RECOVERY_RADIUS_M, "alt_m": launch.RECOVERY_ALT_M, "speed_mps": launch.RECOVERY_SPEED_MPS,
+        "tilt_deg": launch.RECOVERY_TILT_DEG, "hold_s": launch.RECOVERY_HOLD_S})
     hold = guided.hold
-    if path is not None:
-        guided_c = (1.0, *hold, ap.yaw_target, *path.start, *path.dir, path.length_m, path.v_max, path.a_max,
-                    *path.end, LEASH_M, PATH_END_TOL_M)
-    else:
-        guided_c = (0.0, *hold, ap.yaw_target, *(0.0,) * 12, LEASH_M, PATH_END_TOL_M)
+    zero = (0.0, 0.0, 0.0)
+    guided_c = quiet_layouts.pack("guided", {
+        "on_path": 1.0 if path is not None else 0.0, **quiet_layouts.vector("hold", hold), "heading_rad": ap.yaw_target,
+        **quiet_layouts.vector("start", path.start if path is not None else zero),
+        **quiet_layouts.vector("dir", path.dir if path is not None else zero),
+        "length_m": path.length_m if path is not None else 0.0, "v_max_mps": path.v_max if path is not None else 0.0,
+        "a_max_mps2": path.a_max if path is not None else 0.0,
+        **quiet_layouts.vector("end", path.end if path is not None else zero),
+        "leash_m": LEASH_M, "end_tol_m": PATH_END_TOL_M})
     gains, pid_state, packed_model, cascade_c = ap.cascade.quiet_layout(ap.model)
     if monitor is not None and not monitor.report.complete:
         monc, mon = monitor.quiet_layout()
     else:
-        monc, mon = (0.0,) * 15, (0.0,) * 6
+        monc, mon = (0.0,) * len(quiet_layouts.MONITOR), (0.0,) * 6
 
     def wind_hook(t_us: int, alt_m: float, air_mps: float) -> tuple[float, float, float, int]:
         w = world.update(t_us, alt_m, air_mps)

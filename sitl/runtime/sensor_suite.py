@@ -32,6 +32,8 @@ from sitl.core.history import History
 from sitl.core.params import INT8, INT16, ParamDef, ParamStore
 from sitl.physics import sensors
 from sitl.physics.model import VehicleState
+from sitl.physics.sensors import MAG_NED_GAUSS
+from sitl.runtime import quiet_layouts
 
 PARAMS: tuple[ParamDef, ...] = (
     ParamDef("SIM_ACC1_RND", 0.0, 0.0, 10.0, "m/s/s", "Accelerometer noise (σ) while the motors run"),
@@ -115,11 +117,14 @@ class SensorSuite:
         return self._next_gps_us
 
     def quiet_constants(self) -> tuple[float, ...]:
-        """The C loop's sensor constants (16): accel σ, gyro σ (rad/s), the noise throttle, accel bias
-        (3), gyro bias (3), compass σ, baro on, baro σ, baro glitch, home altitude."""
-        return (self._acc_sigma, self._gyro_sigma, self._thr_min, *self._acc_bias, *self._gyro_bias,
-                self._mag_sigma, 1.0 if self._baro_on else 0.0, self._baro_sigma, self._baro_glitch,
-                self.local.home.alt_m)
+        """The C loop's sensor block (:data:`.quiet_layouts.SENSORS`, by name)."""
+        return quiet_layouts.pack("sensors", {
+            "accel_sd_mps2": self._acc_sigma, "gyro_sd_radps": self._gyro_sigma, "noise_throttle": self._thr_min,
+            **quiet_layouts.vector("accel_bias", self._acc_bias, "xyz"),
+            **quiet_layouts.vector("gyro_bias", self._gyro_bias, "xyz"),
+            "compass_sd_gauss": self._mag_sigma, "baro_on": 1.0 if self._baro_on else 0.0,
+            "baro_sd_m": self._baro_sigma, "baro_glitch_m": self._baro_glitch, "home_alt_m": self.local.home.alt_m,
+            **{f"field_{a}_gauss": b for a, b in zip("ned", MAG_NED_GAUSS)}})
 
     def drawn_normals(self) -> tuple[list[float], int]:
         """The block of normals drawn ahead and the index of the next unused one."""

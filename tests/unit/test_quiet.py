@@ -165,3 +165,20 @@ def test_a_study_run_is_the_same_row_with_quiet_flight_or_without(monkeypatch):
     assert steps_in_c["steps"] > 1000  # most of the settle and the recovery's hold ran in C
     assert python_row["recovered"] and python_row["rocket_impact_n_m"] is not None
     assert python_row == c_row
+
+
+def test_the_constant_blocks_are_declared_once_by_name():
+    """_quiet_layouts.h's X-macros and quiet_layouts.py name the same fields in the same order (quiet.py
+    refuses a build that differs); a block is packed by name, so a missing or stray field is an error."""
+    from sitl.runtime import quiet, quiet_layouts
+    if quiet.ENGINE == "c":
+        from sitl.runtime._quiet import LAYOUTS
+        assert dict(LAYOUTS) == quiet_layouts.LAYOUTS
+    assert [len(quiet_layouts.LAYOUTS[k]) for k in ("sensors", "land", "launch", "guided", "monitor")] == \
+        [17, 5, 10, 19, 15]
+    values = dict.fromkeys(quiet_layouts.LAND, 2.0)
+    assert quiet_layouts.pack("land", values) == (2.0,) * 5
+    with pytest.raises(KeyError, match="missing \\['time_s'\\]"):
+        quiet_layouts.pack("land", {k: v for k, v in values.items() if k != "time_s"})
+    with pytest.raises(KeyError, match="unknown \\['time_ms'\\]"):
+        quiet_layouts.pack("land", dict(values, time_ms=1.0))

@@ -1,0 +1,47 @@
+"""The quiet loop's constant blocks, by name: what ``_quiet.c`` reads, field by field.
+
+Each block's fields are listed once here and once in ``_quiet_layouts.h`` (X-macros that give C
+its indices); :mod:`.quiet` refuses a build whose lists differ, and :func:`pack` fills a block
+by name, so a field missing, unknown or out of place is an error instead of a wrong number.
+Units are in the names (``_us`` µs, ``_rad``, ``_deg``, ``_m``, ``_mps``, ``_gauss``; booleans
+are 0 or 1).
+"""
+
+from __future__ import annotations
+
+from typing import Mapping
+
+SENSORS = ("accel_sd_mps2", "gyro_sd_radps", "noise_throttle", "accel_bias_x", "accel_bias_y", "accel_bias_z",
+           "gyro_bias_x", "gyro_bias_y", "gyro_bias_z", "compass_sd_gauss", "baro_on", "baro_sd_m", "baro_glitch_m",
+           "home_alt_m", "field_n_gauss", "field_e_gauss", "field_d_gauss")
+#: the land detector's: the vehicle's weight and its thresholds
+LAND = ("weight_n", "alt_m", "speed_mps", "time_s", "thrust_fraction")
+#: the launch recovery check: recovering (0/1), the point, the tilt before, the criterion
+LAUNCH = ("recovering", "point_n", "point_e", "point_d", "tilt0_deg", "radius_m", "alt_m", "speed_mps", "tilt_deg",
+          "hold_s")
+#: GUIDED: holding a point or on a path (start, unit direction, length, its speed and acceleration, end)
+GUIDED = ("on_path", "hold_n", "hold_e", "hold_d", "heading_rad", "start_n", "start_e", "start_d", "dir_n", "dir_e",
+          "dir_d", "length_m", "v_max_mps", "a_max_mps2", "end_n", "end_e", "end_d", "leash_m", "end_tol_m")
+#: the launch monitor: mode (0 none, 1 tracking, 2 the rocket only), its start, the pre-launch pose, the
+#: recovery criterion, the observation limit, its period
+MONITOR = ("mode", "t0_us", "pitch0_rad", "point_n", "point_e", "tilt0_deg", "launch_alt_m", "radius_m", "alt_m",
+           "speed_mps", "tilt_deg", "hold_s", "limit_s", "point_d", "period_us")
+
+LAYOUTS: dict[str, tuple[str, ...]] = {"sensors": SENSORS, "land": LAND, "launch": LAUNCH, "guided": GUIDED,
+                                       "monitor": MONITOR}
+
+
+def pack(block: str, values: Mapping[str, float]) -> tuple[float, ...]:
+    """``block``'s constants in the layout's order, from ``values`` by name (KeyError naming what is
+    missing or unknown)."""
+    names = LAYOUTS[block]
+    missing = [n for n in names if n not in values]
+    extra = [n for n in values if n not in names]
+    if missing or extra:
+        raise KeyError(f"quiet layout {block!r}: missing {missing}, unknown {extra}")
+    return tuple(float(values[n]) for n in names)
+
+
+def vector(prefix: str, v: tuple[float, float, float], axes: str = "ned") -> dict[str, float]:
+    """``{prefix_n: v[0], prefix_e: v[1], prefix_d: v[2]}`` (``axes`` "xyz" for a body vector)."""
+    return {f"{prefix}_{a}": float(x) for a, x in zip(axes, v)}
