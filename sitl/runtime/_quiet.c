@@ -28,9 +28,9 @@
 #include "physics/_kernel_core.h"
 #include "runtime/_quiet_layouts.h"
 
-#define N_EST 32
 #define N_SOC 12
-#define N_BATTERY (11 + 2 * N_SOC)
+_Static_assert(BA_cell_v_0 - BA_soc_0 == N_SOC && N_BATTERY - BA_cell_v_0 == N_SOC, "the cell curve's 12 + 12 points");
+_Static_assert(ES_accel_bias_d - ES_q_w == 13, "the estimator's x is 14 wide");
 #define RAD_TO_DEG (180.0 / M_PI)
 
 /* Why the loop stopped (the first element of the result). */
@@ -155,23 +155,24 @@ static int tick(Quiet *q, const Fixed *f, int *why)
     /* the autopilot: sitl/autopilot/autopilot.py Autopilot.update */
     double dt = (double)(t - q->ap_now_us) * 1e-6;
     double pos[3], vel[3], att[4], rates[3];
-    if (ec[0] != 0.0) {
+    if (ec[ES_on] != 0.0) {
         /* estimator.py Estimator.update (no GPS solution in a batch) */
-        const double *a = ec + 15;
+        const double *a = ec + ES_gps_accel_n;
         double imu9[9] = {q->imu[0], q->imu[1], q->imu[2], q->imu[3], q->imu[4], q->imu[5],
                           q->mag[0], q->mag[1], q->mag[2]};
-        double k9[9] = {a[0], a[1], a[2] - ec[18], ec[18], ec[19], ec[20], ec[21], ec[22], ec[23]};
+        double k9[9] = {a[0], a[1], a[2] - ec[ES_g_mps2], ec[ES_g_mps2], ec[ES_kp_tilt], ec[ES_kp_yaw], ec[ES_ki_bias],
+                        ec[ES_tilt_trust], ec[ES_field_heading_rad]};
         double out[20];
         estimator_predict(q->est, imu9, k9, dt, out);
         memcpy(q->est, out, 14 * sizeof(double));
         memcpy(q->omega, out + 14, 3 * sizeof(double));
         memcpy(q->accel_ned, out + 17, 3 * sizeof(double));
         if (baro_on) {
-            double err = (ec[24] - q->baro[0]) - q->est[6];
+            double err = (ec[ES_baro_ref_m] - q->baro[0]) - q->est[6];
             q->baro_innov = err;
-            q->est[6] += ec[25] * err * dt;
-            q->est[9] += ec[26] * err * dt;
-            q->est[13] -= ec[27] * err * dt;
+            q->est[6] += ec[ES_baro_k1] * err * dt;
+            q->est[9] += ec[ES_baro_k2] * err * dt;
+            q->est[13] -= ec[ES_baro_k3] * err * dt;
         }
         for (int i = 0; i < 3; i++) {
             pos[i] = q->est[4 + i];
@@ -280,27 +281,27 @@ static void battery_tick(Quiet *q, const double *b)
     double dt = (double)(q->t_us - q->last_battery_us) * 1e-6;
     double total = 0.0;
     for (int i = 0; i < 4; i++) total += pow(fabs(q->w[i]), 3.0);
-    double shaft = b[3] * total;
-    double soc = pymax(0.0, 1.0 - q->bat[0] / b[4]);
+    double shaft = b[BA_k_m] * total;
+    double soc = pymax(0.0, 1.0 - q->bat[0] / b[BA_capacity_mah]);
     soc = pymin(pymax(soc, 0.0), 1.0);
-    const double *socs = b + 11, *cell_v = b + 11 + N_SOC;
+    const double *socs = b + BA_soc_0, *cell_v = b + BA_cell_v_0;
     int i = 0;
     while (i < N_SOC && !(socs[i] > soc)) i++;  /* bisect_right */
     i -= 1;
     if (i < 0) i = 0;
     if (i > N_SOC - 2) i = N_SOC - 2;
     double f = (soc - socs[i]) / (socs[i + 1] - socs[i]);
-    double v = b[5] * (cell_v[i] + f * (cell_v[i + 1] - cell_v[i]));
-    double ocv = b[9] == 1.0 ? v : v * b[9];
-    double power = pymax(shaft, 0.0) / b[6] + ocv * b[7];
-    double r = b[8];
+    double v = b[BA_cells] * (cell_v[i] + f * (cell_v[i + 1] - cell_v[i]));
+    double ocv = b[BA_voltage_scale] == 1.0 ? v : v * b[BA_voltage_scale];
+    double power = pymax(shaft, 0.0) / b[BA_efficiency] + ocv * b[BA_avionics_a];
+    double r = b[BA_resistance_ohm];
     double disc = ocv * ocv - 4.0 * r * power;
     double current = disc > 0.0 ? (ocv - sqrt(disc)) / (2.0 * r) : ocv / (2.0 * r);
     q->bat[0] = q->bat[0] + current * dt / 3.6;
     q->bat[1] = ocv - current * r;
     q->bat[2] = current;
     q->last_battery_us = q->t_us;
-    q->next_battery_us = q->t_us + (long long)b[10];
+    q->next_battery_us = q->t_us + (long long)b[BA_period_us];
 }
 
 /* Rows of doubles for a sitl.core.history.History (handed over as one bytes). */
@@ -484,7 +485,7 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
     f.rocket_hook = PyTuple_GET_ITEM(hooks, 1);
     memcpy(q.x, x17, 13 * sizeof(double));
     memcpy(q.w, x17 + 13, 4 * sizeof(double));
-    memcpy(q.est, f.estc + 1, 14 * sizeof(double));
+    memcpy(q.est, f.estc + ES_q_w, 14 * sizeof(double));
     memcpy(q.omega, carry, 3 * sizeof(double));
     memcpy(q.accel_ned, carry + 3, 3 * sizeof(double));
     q.baro_innov = carry[6];
@@ -510,7 +511,7 @@ static PyObject *quiet_ticks(PyObject *self, PyObject *args)
 static PyObject *run(Quiet q, Fixed *fp, Rows *sens, Rows *est)
 {
     const Fixed f = *fp;
-    const double *shift = f.estc + 28;
+    const double *shift = f.estc + ES_shift_0;
     int monitor_on = f.monc[MO_mode] != 0.0;
     long long steps = 0, ticks = 0;
     int why = STOP_STEPS;
@@ -519,7 +520,7 @@ static PyObject *run(Quiet q, Fixed *fp, Rows *sens, Rows *est)
             Quiet n = q;
             if (!tick(&n, &f, &why))
                 break;
-            if (add_history(sens, est, &n, shift, f.estc[0] != 0.0))
+            if (add_history(sens, est, &n, shift, f.estc[ES_on] != 0.0))
                 return NULL;
             n.next_control_us += f.period_us;
             memcpy(n.bat_at_tick, n.bat, sizeof n.bat);
@@ -669,11 +670,13 @@ PyMODINIT_FUNC PyInit__quiet(void)
 #define X(name) #name,
     static const char *const sensors[] = {QUIET_SENSORS(X)}, *const land[] = {QUIET_LAND(X)},
                              *const launch[] = {QUIET_LAUNCH(X)}, *const guided[] = {QUIET_GUIDED(X)},
+                             *const estimator[] = {QUIET_ESTIMATOR(X)}, *const battery[] = {QUIET_BATTERY(X)},
                              *const monitor[] = {QUIET_MONITOR(X)};
 #undef X
     struct { const char *key; const char *const *names; Py_ssize_t n; } blocks[] = {
         {"sensors", sensors, N_SENSORS}, {"land", land, N_LAND}, {"launch", launch, N_LAUNCH},
-        {"guided", guided, N_GUIDED}, {"monitor", monitor, N_MONITOR},
+        {"guided", guided, N_GUIDED}, {"estimator", estimator, N_EST}, {"battery", battery, N_BATTERY},
+        {"monitor", monitor, N_MONITOR},
     };
     PyObject *d = PyDict_New();
     if (d == NULL) {

@@ -30,13 +30,11 @@ The C call's layouts (µs are integers, -1 is None; the rest floats)::
                    look, the autopilot's last tick, the rocket's next step (-1 none), noise index
     state (17)     the kernel's x (13) and rotor speeds (4); then throttle (4), the held wind NED
                    (3), the kernel's constants (44) and the rotors' top speed
-    battery (35)   consumed mAh, voltage, current, k_m, capacity mAh, cells, efficiency,
-                   avionics A, R, voltage scale, period µs, the cell curve (12 SOC, 12 V)
+    battery (35)   by name: quiet_layouts.BATTERY
     sensors (17)   by name: quiet_layouts.SENSORS (the X-macros of _quiet_layouts.h give C the same
                    names; a build whose names differ is refused at import)
     noise          the sensor suite's list of drawn normals (read from the index on)
-    estimator (32) on, x (14), GPS acceleration (3), g, KP_TILT, KP_YAW, KI_BIAS, tilt trust,
-                   field heading, baro reference, BARO_K1..K3, the history's shift (4)
+    estimator (32) by name: quiet_layouts.ESTIMATOR
     carried (12)   estimator rates (3), acceleration (3), baro innovation; land detector's
                    since, recovery's inside-since, path s, path speed, last battery tick
     land (5)       by name: quiet_layouts.LAND
@@ -219,7 +217,7 @@ def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
     s = sim.state
     state = (*s.pos_ned_m, *s.vel_ned_mps, *s.q_wxyz, *s.omega_frd_radps, *s.rotor_radps)
     sens = sensors.quiet_constants()
-    estc = est.quiet_layout(estimating)
+    estc = quiet_layouts.pack("estimator", est.quiet_layout(estimating))
     guided = ap.mode
     assert isinstance(guided, Guided)
     path = guided.path
@@ -227,10 +225,13 @@ def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
                path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0,
                float(last_battery))
     b, bp = sim.battery, sim.vehicle.battery
-    battery_c = (b.consumed_mah, b.voltage_v, b.current_a, sim.vehicle.rotor.torque_coeff_nm_per_radps2,
-                 bp.capacity_mah, float(bp.cells), bp.power_efficiency, bp.avionics_current_a,
-                 bp.internal_resistance_ohm, world.battery_scale, float(sim.battery_period_us), *battery.CELL_CURVE[0],
-                 *battery.CELL_CURVE[1])
+    battery_c = quiet_layouts.pack("battery", {
+        "consumed_mah": b.consumed_mah, "voltage_v": b.voltage_v, "current_a": b.current_a,
+        "k_m": sim.vehicle.rotor.torque_coeff_nm_per_radps2, "capacity_mah": bp.capacity_mah, "cells": bp.cells,
+        "efficiency": bp.power_efficiency, "avionics_a": bp.avionics_current_a,
+        "resistance_ohm": bp.internal_resistance_ohm, "voltage_scale": world.battery_scale,
+        "period_us": sim.battery_period_us, **quiet_layouts.series("soc", battery.CELL_CURVE[0]),
+        **quiet_layouts.series("cell_v", battery.CELL_CURVE[1])})
     land = quiet_layouts.pack("land", {
         "weight_n": ap.model.weight_n, "alt_m": land_detector.LAND_DETECT_ALT_M,
         "speed_mps": land_detector.LAND_DETECT_SPEED_MPS, "time_s": land_detector.LAND_DETECT_S,

@@ -22,13 +22,23 @@ LAUNCH = ("recovering", "point_n", "point_e", "point_d", "tilt0_deg", "radius_m"
 #: GUIDED: holding a point or on a path (start, unit direction, length, its speed and acceleration, end)
 GUIDED = ("on_path", "hold_n", "hold_e", "hold_d", "heading_rad", "start_n", "start_e", "start_d", "dir_n", "dir_e",
           "dir_d", "length_m", "v_max_mps", "a_max_mps2", "end_n", "end_e", "end_d", "leash_m", "end_tol_m")
+#: the estimator: on (0/1), x (the estimator's state, as :class:`~sitl.autopilot.estimator.Estimator` holds it),
+#: the GPS-derived acceleration, its constants, the baro reference (NaN: none yet), the history's shift
+ESTIMATOR = ("on", "q_w", "q_x", "q_y", "q_z", "pos_n", "pos_e", "pos_d", "vel_n", "vel_e", "vel_d", "gyro_bias_x",
+             "gyro_bias_y", "gyro_bias_z", "accel_bias_d", "gps_accel_n", "gps_accel_e", "gps_accel_d", "g_mps2",
+             "kp_tilt", "kp_yaw", "ki_bias", "tilt_trust", "field_heading_rad", "baro_ref_m", "baro_k1", "baro_k2",
+             "baro_k3", "shift_0", "shift_1", "shift_2", "shift_3")
+#: the battery: its state, the motor constant k_m, the pack, the tick's period (µs), the cell curve
+BATTERY = ("consumed_mah", "voltage_v", "current_a", "k_m", "capacity_mah", "cells", "efficiency", "avionics_a",
+           "resistance_ohm", "voltage_scale", "period_us", *(f"soc_{i}" for i in range(12)),
+           *(f"cell_v_{i}" for i in range(12)))
 #: the launch monitor: mode (0 none, 1 tracking, 2 the rocket only), its start, the pre-launch pose, the
 #: recovery criterion, the observation limit, its period
 MONITOR = ("mode", "t0_us", "pitch0_rad", "point_n", "point_e", "tilt0_deg", "launch_alt_m", "radius_m", "alt_m",
            "speed_mps", "tilt_deg", "hold_s", "limit_s", "point_d", "period_us")
 
 LAYOUTS: dict[str, tuple[str, ...]] = {"sensors": SENSORS, "land": LAND, "launch": LAUNCH, "guided": GUIDED,
-                                       "monitor": MONITOR}
+                                       "estimator": ESTIMATOR, "battery": BATTERY, "monitor": MONITOR}
 
 
 def pack(block: str, values: Mapping[str, float]) -> tuple[float, ...]:
@@ -40,6 +50,11 @@ def pack(block: str, values: Mapping[str, float]) -> tuple[float, ...]:
     if missing or extra:
         raise KeyError(f"quiet layout {block!r}: missing {missing}, unknown {extra}")
     return tuple(float(values[n]) for n in names)
+
+
+def series(prefix: str, values: "tuple[float, ...] | list[float]") -> dict[str, float]:
+    """``{prefix_0: values[0], prefix_1: values[1], ...}``."""
+    return {f"{prefix}_{i}": float(v) for i, v in enumerate(values)}
 
 
 def vector(prefix: str, v: tuple[float, float, float], axes: str = "ned") -> dict[str, float]:

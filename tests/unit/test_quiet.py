@@ -174,11 +174,15 @@ def test_the_constant_blocks_are_declared_once_by_name():
     if quiet.ENGINE == "c":
         from sitl.runtime._quiet import LAYOUTS
         assert dict(LAYOUTS) == quiet_layouts.LAYOUTS
-    assert [len(quiet_layouts.LAYOUTS[k]) for k in ("sensors", "land", "launch", "guided", "monitor")] == \
-        [17, 5, 10, 19, 15]
+    assert [len(quiet_layouts.LAYOUTS[k]) for k in ("sensors", "land", "launch", "guided", "estimator", "battery",
+                                                   "monitor")] == \
+        [17, 5, 10, 19, 32, 35, 15]
     values = dict.fromkeys(quiet_layouts.LAND, 2.0)
     assert quiet_layouts.pack("land", values) == (2.0,) * 5
     with pytest.raises(KeyError, match="missing \\['time_s'\\]"):
         quiet_layouts.pack("land", {k: v for k, v in values.items() if k != "time_s"})
     with pytest.raises(KeyError, match="unknown \\['time_ms'\\]"):
         quiet_layouts.pack("land", dict(values, time_ms=1.0))
+    # the estimator names its state's fields as the block does (pack would refuse any other name)
+    from sitl.autopilot.estimator import QUIET_X_NAMES
+    assert QUIET_X_NAMES == quiet_layouts.ESTIMATOR[1:15]
