@@ -52,6 +52,10 @@ TRUTH = 10
 #: The state x's fields in order, by the names the quiet C loop's estimator block gives them.
 QUIET_X_NAMES = ("q_w", "q_x", "q_y", "q_z", "pos_n", "pos_e", "pos_d", "vel_n", "vel_e", "vel_d", "gyro_bias_x",
                  "gyro_bias_y", "gyro_bias_z", "accel_bias_d")
+#: :meth:`Estimator.quiet_layout`'s fields, in its order (checked against the C loop's at import).
+QUIET_FIELDS = ("on", *QUIET_X_NAMES, "gps_accel_n", "gps_accel_e", "gps_accel_d", "g_mps2", "kp_tilt", "kp_yaw",
+                "ki_bias", "tilt_trust", "field_heading_rad", "baro_ref_m", "baro_k1", "baro_k2", "baro_k3",
+                "shift_0", "shift_1", "shift_2", "shift_3")
 #: Complementary-filter gains of the attitude (1/s): accelerometer tilt, compass heading, gyro bias.
 KP_TILT, KP_YAW, KI_BIAS = 0.1, 0.05, 0.002
 #: Time constants of the navigation filter (AP_InertialNav's TC_XY and TC_Z).
@@ -227,17 +231,14 @@ class Estimator:
         """The barometer's reading of home (m), from its first sample (None before it)."""
         return self._baro_ref
 
-    def quiet_layout(self, on: bool) -> dict[str, float]:
-        """The C loop's estimator block by name (``sitl.runtime.quiet_layouts.ESTIMATOR``): on, x, the GPS
-        acceleration, the constants, the baro reference (NaN: none yet), the history's shift."""
-        ga = self._gps_accel
-        return {"on": 1.0 if on else 0.0, **dict(zip(QUIET_X_NAMES, self.x)),
-                "gps_accel_n": ga[0], "gps_accel_e": ga[1], "gps_accel_d": ga[2], "g_mps2": self.g,
-                "kp_tilt": KP_TILT, "kp_yaw": KP_YAW, "ki_bias": KI_BIAS, "tilt_trust": TILT_TRUST_FRACTION,
-                "field_heading_rad": MAG_HEADING_RAD,
-                "baro_ref_m": math.nan if self._baro_ref is None else self._baro_ref,
-                "baro_k1": BARO_K1, "baro_k2": BARO_K2, "baro_k3": BARO_K3,
-                **{f"shift_{i}": v for i, v in enumerate(self._shift)}}
+    def quiet_layout(self, on: bool) -> tuple[float, ...]:
+        """The C loop's estimator block, in the order :data:`QUIET_FIELDS` names (the quiet loop checks
+        those names against its layout at import; this block changes every batch, so it is built in
+        place rather than by name)."""
+        ga, sh = self._gps_accel, self._shift
+        return (1.0 if on else 0.0, *self.x, ga[0], ga[1], ga[2], self.g, KP_TILT, KP_YAW, KI_BIAS,
+                TILT_TRUST_FRACTION, MAG_HEADING_RAD, math.nan if self._baro_ref is None else self._baro_ref,
+                BARO_K1, BARO_K2, BARO_K3, sh[0], sh[1], sh[2], sh[3])
 
     def quiet_carried(self) -> tuple[float, ...]:
         """What the C loop carries from tick to tick (7): rates (3), acceleration NED (3), baro innovation."""

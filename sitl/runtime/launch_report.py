@@ -134,6 +134,7 @@ class LaunchMonitor:
             self.report.tube_exit_s = sep.tube_exit_us * 1e-6
             self.report.tube_peak_thrust_n = sep.tube_peak_thrust_n
         self._hold_start_us: int | None = None
+        self._quiet_block = quiet_layouts.CachedBlock("monitor")
         self._vehicle_done = False
         self._rocket_done = False
 
@@ -171,7 +172,8 @@ class LaunchMonitor:
         """The C loop's monitor block: its constants (:data:`.quiet_layouts.MONITOR`, by name) and its
         state (6: largest pitch excursion, tilt, drift, height loss, gain, hold start; -1: none)."""
         r, p0 = self.report, self._pos0
-        constants = quiet_layouts.pack("monitor", {
+        key = (self._vehicle_done, self.t0_us, self._pitch0, p0, self._tilt0, r.launch_altitude_m)
+        constants = self._quiet_block.get(key, lambda: {
             "mode": 2.0 if self._vehicle_done else 1.0, "t0_us": self.t0_us, "pitch0_rad": self._pitch0,
             **quiet_layouts.vector("point", p0), "tilt0_deg": self._tilt0, "launch_alt_m": r.launch_altitude_m,
             "radius_m": launch_rules.RECOVERY_RADIUS_M, "alt_m": launch_rules.RECOVERY_ALT_M,

@@ -127,6 +127,9 @@ if wants_compiled("QUIET"):
     except ImportError:  # not built (no compiler at install time): every tick runs in Python
         pass
 
+if estimator_mod.QUIET_FIELDS != quiet_layouts.ESTIMATOR:
+    raise ImportError("Estimator.quiet_layout's fields differ from quiet_layouts.ESTIMATOR: "
+                      f"{estimator_mod.QUIET_FIELDS} against {quiet_layouts.ESTIMATOR}")
 if ENGINE == "c" and dict(_C_LAYOUTS) != quiet_layouts.LAYOUTS:
     raise ImportError("the compiled quiet loop's layouts differ from sitl/runtime/quiet_layouts.py: "
                       f"{dict(_C_LAYOUTS)} against {quiet_layouts.LAYOUTS} (rebuild: pip install -e .)")
@@ -195,6 +198,24 @@ def _stop_tick_us(sim: QuietSimulation, estimating: bool) -> int:
     return min(sim.sensors.next_gps_us, ap.next_python_check_us(estimating))
 
 
+_BATTERY_BLOCK = quiet_layouts.CachedBlock("battery")
+_LAND_BLOCK = quiet_layouts.CachedBlock("land")
+_LAUNCH_BLOCK = quiet_layouts.CachedBlock("launch")
+_GUIDED_BLOCK = quiet_layouts.CachedBlock("guided")
+
+
+def _battery_constants(sim: QuietSimulation) -> tuple[float, ...]:
+    """The battery block with its constants (by name; packed again only when one changes), the state's
+    leading fields zero: the caller puts the state in front."""
+    bp, km, scale, period = sim.vehicle.battery, sim.vehicle.rotor.torque_coeff_nm_per_radps2, \
+        sim.world.battery_scale, sim.battery_period_us
+    return _BATTERY_BLOCK.get((bp, km, scale, period), lambda: {
+        **dict.fromkeys(quiet_layouts.BATTERY_STATE, 0.0), "k_m": km, "capacity_mah": bp.capacity_mah,
+        "cells": bp.cells, "efficiency": bp.power_efficiency, "avionics_a": bp.avionics_current_a,
+        "resistance_ohm": bp.internal_resistance_ohm, "voltage_scale": scale, "period_us": period,
+        **quiet_layouts.series("soc", battery.CELL_CURVE[0]), **quiet_layouts.series("cell_v", battery.CELL_CURVE[1])})
+
+
 def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
     """From the tick due now, run up to ``max_steps`` physics steps of quiet flight in C.
 
@@ -217,35 +238,32 @@ def fly(sim: QuietSimulation, max_steps: int) -> tuple[bool, int]:
     s = sim.state
     state = (*s.pos_ned_m, *s.vel_ned_mps, *s.q_wxyz, *s.omega_frd_radps, *s.rotor_radps)
     sens = sensors.quiet_constants()
-    estc = quiet_layouts.pack("estimator", est.quiet_layout(estimating))
+    estc = est.quiet_layout(estimating)   # in estimator_mod.QUIET_FIELDS' order, checked at import
     guided = ap.mode
     assert isinstance(guided, Guided)
     path = guided.path
     carried = (*est.quiet_carried(), _stamp(ap.land_detector.since_us), _stamp(ap.launch.inside_since_us),
                path.s_m if path is not None else 0.0, path.speed_mps if path is not None else 0.0,
                float(last_battery))
-    b, bp = sim.battery, sim.vehicle.battery
-    battery_c = quiet_layouts.pack("battery", {
-        "consumed_mah": b.consumed_mah, "voltage_v": b.voltage_v, "current_a": b.current_a,
-        "k_m": sim.vehicle.rotor.torque_coeff_nm_per_radps2, "capacity_mah": bp.capacity_mah, "cells": bp.cells,
-        "efficiency": bp.power_efficiency, "avionics_a": bp.avionics_current_a,
-        "resistance_ohm": bp.internal_resistance_ohm, "voltage_scale": world.battery_scale,
-        "period_us": sim.battery_period_us, **quiet_layouts.series("soc", battery.CELL_CURVE[0]),
-        **quiet_layouts.series("cell_v", battery.CELL_CURVE[1])})
-    land = quiet_layouts.pack("land", {
-        "weight_n": ap.model.weight_n, "alt_m": land_detector.LAND_DETECT_ALT_M,
+    b = sim.battery
+    battery_c = (b.consumed_mah, b.voltage_v, b.current_a) + _battery_constants(sim)[len(quiet_layouts.BATTERY_STATE):]
+    weight_n = ap.model.weight_n
+    land = _LAND_BLOCK.get((weight_n,), lambda: {
+        "weight_n": weight_n, "alt_m": land_detector.LAND_DETECT_ALT_M,
         "speed_mps": land_detector.LAND_DETECT_SPEED_MPS, "time_s": land_detector.LAND_DETECT_S,
         "thrust_fraction": land_detector.LOW_THRUST_FRACTION})
     seq = ap.launch
     recovering = seq.phase is LaunchPhase.RECOVERING
     point = seq.point if recovering and seq.point is not None else (0.0, 0.0, 0.0)
-    launch_c = quiet_layouts.pack("launch", {
+    launch_c = _LAUNCH_BLOCK.get((recovering, point, seq.tilt0_deg), lambda: {
         "recovering": 1.0 if recovering else 0.0, **quiet_layouts.vector("point", point), "tilt0_deg": seq.tilt0_deg,
         "radius_m": launch.RECOVERY_RADIUS_M, "alt_m": launch.RECOVERY_ALT_M, "speed_mps": launch.RECOVERY_SPEED_MPS,
         "tilt_deg": launch.RECOVERY_TILT_DEG, "hold_s": launch.RECOVERY_HOLD_S})
     hold = guided.hold
     zero = (0.0, 0.0, 0.0)
-    guided_c = quiet_layouts.pack("guided", {
+    key = (hold, ap.yaw_target) if path is None else \
+        (hold, ap.yaw_target, path.start, path.dir, path.length_m, path.v_max, path.a_max, path.end)
+    guided_c = _GUIDED_BLOCK.get(key, lambda: {
         "on_path": 1.0 if path is not None else 0.0, **quiet_layouts.vector("hold", hold), "heading_rad": ap.yaw_target,
         **quiet_layouts.vector("start", path.start if path is not None else zero),
         **quiet_layouts.vector("dir", path.dir if path is not None else zero),

@@ -9,7 +9,7 @@ are 0 or 1).
 
 from __future__ import annotations
 
-from typing import Mapping
+from typing import Callable, Mapping
 
 SENSORS = ("accel_sd_mps2", "gyro_sd_radps", "noise_throttle", "accel_bias_x", "accel_bias_y", "accel_bias_z",
            "gyro_bias_x", "gyro_bias_y", "gyro_bias_z", "compass_sd_gauss", "baro_on", "baro_sd_m", "baro_glitch_m",
@@ -37,19 +37,44 @@ BATTERY = ("consumed_mah", "voltage_v", "current_a", "k_m", "capacity_mah", "cel
 MONITOR = ("mode", "t0_us", "pitch0_rad", "point_n", "point_e", "tilt0_deg", "launch_alt_m", "radius_m", "alt_m",
            "speed_mps", "tilt_deg", "hold_s", "limit_s", "point_d", "period_us")
 
+#: the battery's state leads its block (the rest are constants): a batch replaces just these
+BATTERY_STATE = ("consumed_mah", "voltage_v", "current_a")
+assert BATTERY[:3] == BATTERY_STATE
+
 LAYOUTS: dict[str, tuple[str, ...]] = {"sensors": SENSORS, "land": LAND, "launch": LAUNCH, "guided": GUIDED,
                                        "estimator": ESTIMATOR, "battery": BATTERY, "monitor": MONITOR}
 
 
+_FIELDS = {block: frozenset(names) for block, names in LAYOUTS.items()}
+
+
 def pack(block: str, values: Mapping[str, float]) -> tuple[float, ...]:
     """``block``'s constants in the layout's order, from ``values`` by name (KeyError naming what is
-    missing or unknown)."""
+    missing or unknown).  Called for every quiet batch (ten a simulated second): one set comparison
+    and one pass over the names."""
     names = LAYOUTS[block]
-    missing = [n for n in names if n not in values]
-    extra = [n for n in values if n not in names]
-    if missing or extra:
+    if values.keys() != _FIELDS[block]:
+        missing = [n for n in names if n not in values]
+        extra = [n for n in values if n not in _FIELDS[block]]
         raise KeyError(f"quiet layout {block!r}: missing {missing}, unknown {extra}")
-    return tuple(float(values[n]) for n in names)
+    return tuple(map(float, map(values.__getitem__, names)))
+
+
+class CachedBlock:
+    """A block packed again only when its inputs change (most stay the same from batch to batch, and
+    a batch's Python costs as much as its C): :meth:`get` compares a plain tuple of the inputs first."""
+
+    def __init__(self, block: str) -> None:
+        self.block = block
+        self._key: tuple | None = None
+        self._packed: tuple[float, ...] = ()
+
+    def get(self, key: tuple, values: Callable[[], Mapping[str, float]]) -> tuple[float, ...]:
+        """The packed block for inputs ``key``; ``values()`` (by name) is called only when they changed."""
+        if key != self._key:
+            self._packed = pack(self.block, values())
+            self._key = key
+        return self._packed
 
 
 def series(prefix: str, values: "tuple[float, ...] | list[float]") -> dict[str, float]:

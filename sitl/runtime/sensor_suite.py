@@ -77,6 +77,7 @@ class SensorSuite:
         self.last_baro: sensors.BaroReading | None = None
         self._buf: list[float] = []
         self._buf_i = 0
+        self._quiet_block = quiet_layouts.CachedBlock("sensors")
         params.on_change(lambda _n, _v: self._reload())
         self._reload()
 
@@ -117,8 +118,11 @@ class SensorSuite:
         return self._next_gps_us
 
     def quiet_constants(self) -> tuple[float, ...]:
-        """The C loop's sensor block (:data:`.quiet_layouts.SENSORS`, by name)."""
-        return quiet_layouts.pack("sensors", {
+        """The C loop's sensor block (:data:`.quiet_layouts.SENSORS`, by name; packed again only when
+        one of these changed)."""
+        key = (self._acc_sigma, self._gyro_sigma, self._thr_min, self._acc_bias, self._gyro_bias, self._mag_sigma,
+               self._baro_on, self._baro_sigma, self._baro_glitch, self.local.home.alt_m)
+        return self._quiet_block.get(key, lambda: {
             "accel_sd_mps2": self._acc_sigma, "gyro_sd_radps": self._gyro_sigma, "noise_throttle": self._thr_min,
             **quiet_layouts.vector("accel_bias", self._acc_bias, "xyz"),
             **quiet_layouts.vector("gyro_bias", self._gyro_bias, "xyz"),

@@ -184,5 +184,5 @@ def test_the_constant_blocks_are_declared_once_by_name():
     with pytest.raises(KeyError, match="unknown \\['time_ms'\\]"):
         quiet_layouts.pack("land", dict(values, time_ms=1.0))
     # the estimator names its state's fields as the block does (pack would refuse any other name)
-    from sitl.autopilot.estimator import QUIET_X_NAMES
-    assert QUIET_X_NAMES == quiet_layouts.ESTIMATOR[1:15]
+    from sitl.autopilot.estimator import QUIET_FIELDS, QUIET_X_NAMES
+    assert QUIET_X_NAMES == quiet_layouts.ESTIMATOR[1:15] and QUIET_FIELDS == quiet_layouts.ESTIMATOR
