@@ -21,50 +21,30 @@ import json
 import sys
 from pathlib import Path
 
+from sitl.study.tool_setup import add_cluster_options, check_cluster_options, open_study, study_extra_missing
+
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study", type=Path, help="the study file (YAML)")
-    ap.add_argument("--out", type=Path, required=True, metavar="DIR", help="results directory")
-    ap.add_argument("--workers", type=int, default=None, help="local workers (default: one per core)")
-    ap.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                    help="an existing Dask scheduler (tcp://HOST:PORT) instead of a local cluster")
+    add_cluster_options(ap)
     ap.add_argument("--runs", type=int, default=None, help="runs per study point (default: the study's)")
     ap.add_argument("--no-plots", action="store_true", help="skip the figures")
     ap.add_argument("--json", action="store_true", help="print the summary as JSON on the last line")
     args = ap.parse_args(argv)
-    if args.workers is not None and not 1 <= args.workers <= 256:
-        ap.error("--workers must be 1..256")
+    check_cluster_options(ap, args)
     if args.runs is not None and not 1 <= args.runs <= 1_000_000:
         ap.error("--runs must be 1..1000000")
-    if args.workers is not None and args.scheduler is not None:
-        ap.error("--workers is for the local cluster; a --scheduler has its own workers")
-    try:
-        import dask.distributed  # noqa: F401 - imported only to tell whether the study extra is installed
-        import pyarrow  # noqa: F401 - imported only to tell whether the study extra is installed
-        import tqdm
-    except ImportError as exc:
-        print(f"dispersion: {exc.name} is missing: pip install -e '.[study]'", file=sys.stderr)
+    if study_extra_missing("dispersion", "tqdm"):
         return 2
-    from sitl.config import load_vehicle
-    from sitl.config.loader import resolve_vehicle_path
-    from sitl.errors import ConfigError
-    from sitl.study.dask_runner import MixedEngines, run_study, summarize
-    from sitl.study.spec import StudyError, load_study
-    from sitl.study.store import ResultStore, StoreError
+    import tqdm
 
-    try:
-        study = load_study(args.study, args.runs)
-        cfg = load_vehicle(resolve_vehicle_path(study.vehicle, args.study.resolve().parent))
-    except (StudyError, ConfigError) as exc:
-        print(f"dispersion: {exc}", file=sys.stderr)
+    from sitl.study.dask_runner import MixedEngines, run_study, summarize
+
+    opened = open_study("dispersion", args.study, args.out, args.runs)
+    if opened is None:
         return 2
-    store = ResultStore(args.out, study)
-    try:
-        store.open()
-    except StoreError as exc:
-        print(f"dispersion: {exc}", file=sys.stderr)
-        return 2
+    study, cfg, store = opened
     total = len(store.batches())
     todo = store.missing()
     runs_total = sum(c for _, _, c in store.batches())

@@ -25,54 +25,35 @@ import json
 import sys
 from pathlib import Path
 
+from sitl.study.tool_setup import add_cluster_options, check_cluster_options, open_study, study_extra_missing
+
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("study", type=Path, help="the study file (YAML) with a sweep")
-    ap.add_argument("--out", type=Path, required=True, metavar="DIR", help="results directory")
+    add_cluster_options(ap)
     ap.add_argument("--target", type=float, default=0.99, help="the probability of a safe launch to reach (0.99)")
-    ap.add_argument("--workers", type=int, default=None, help="local workers (default: one per core)")
-    ap.add_argument("--scheduler", default=None, metavar="ADDRESS", help="an existing Dask scheduler instead")
     ap.add_argument("--no-plots", action="store_true", help="skip the figure")
     ap.add_argument("--json", action="store_true", help="print envelope.json's content on the last line")
     args = ap.parse_args(argv)
     if not 0.0 < args.target < 1.0:
         ap.error("--target must be a probability between 0 and 1")
-    if args.workers is not None and not 1 <= args.workers <= 256:
-        ap.error("--workers must be 1..256")
-    if args.workers is not None and args.scheduler is not None:
-        ap.error("--workers is for the local cluster; a --scheduler has its own workers")
-    try:
-        import dask.distributed  # noqa: F401 - imported only to tell whether the study extra is installed
-        import pyarrow  # noqa: F401 - imported only to tell whether the study extra is installed
-    except ImportError as exc:
-        print(f"launch_envelope: {exc.name} is missing: pip install -e '.[study]'", file=sys.stderr)
+    check_cluster_options(ap, args)
+    if study_extra_missing("launch_envelope"):
         return 2
     from sitl.analysis.envelope import envelope_table, runs_saved
-    from sitl.config import load_vehicle
-    from sitl.config.loader import resolve_vehicle_path
-    from sitl.errors import ConfigError
     from sitl.study.dask_runner import MixedEngines, run_study, summarize
-    from sitl.study.spec import StudyError, load_study
-    from sitl.study.store import ResultStore, StoreError
+    from sitl.study.spec import Study
 
-    try:
-        study = load_study(args.study)
-        cfg = load_vehicle(resolve_vehicle_path(study.vehicle, args.study.resolve().parent))
-    except (StudyError, ConfigError) as exc:
-        print(f"launch_envelope: {exc}", file=sys.stderr)
+    def one_to_three_axes(study: Study) -> str | None:
+        n = len(study.sweep)
+        return None if 1 <= n <= 3 else f"sweep: an envelope needs one to three swept keys, got {n}"
+
+    opened = open_study("launch_envelope", args.study, args.out, check=one_to_three_axes)
+    if opened is None:
         return 2
+    study, cfg, store = opened
     axes = list(study.sweep)
-    if not 1 <= len(axes) <= 3:
-        print(f"launch_envelope: {args.study}: sweep: an envelope needs one to three swept keys, got {len(axes)}",
-              file=sys.stderr)
-        return 2
-    store = ResultStore(args.out, study)
-    try:
-        store.open()
-    except StoreError as exc:
-        print(f"launch_envelope: {exc}", file=sys.stderr)
-        return 2
     cells = len(study.points())
     print(f"envelope '{study.name}': {cells} cells of at most {study.runs} runs"
           + (f", each stopping once its 95 % interval is {study.stop_ci_width:g} wide" if study.stop_ci_width else "")

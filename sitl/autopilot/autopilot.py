@@ -399,8 +399,8 @@ class Autopilot:
         if t_us >= self._next_fence_check_us:
             self._next_fence_check_us = t_us + FENCE_CHECK_US
             self._check_fence()
-        if readings is not None and self.launch.stuck_push(readings.imu.accel_frd_mps2,
-                                                           self.vehicle.launcher.direction_frd()):
+        if readings is not None and self.launch.awaiting_departure and \
+                self.launch.stuck_push(readings.imu.accel_frd_mps2, self.vehicle.launcher.direction_frd()):
             self.status("Launch: thrust felt but the rocket did not leave (stuck in the tube)", Severity.CRITICAL)
             self.launch_failed("the rocket is stuck in the tube")
         if self.launch.departure_overdue(t_us, self.params.get("LNCH_TIMEOUT")):

@@ -2,9 +2,9 @@
 
 Each returns an :class:`~sitl.autopilot.outcome.Outcome` (a result the link maps
 onto MAV_RESULT, and a reason for people).  :class:`Commander` handles the requests
-from outside for one :class:`~sitl.autopilot.autopilot.Autopilot`, which holds it as
-``autopilot.commands`` (composition: the commands are a part of the autopilot that
-works on its state, as ArduCopter keeps one file per job of its ``Copter`` class).
+from outside for one :class:`~sitl.autopilot.autopilot.Autopilot`, working on its public
+state (composition: the autopilot does not know its commander; the simulation holds it
+as ``Simulation.commands``, as ArduCopter keeps one file per job of its ``Copter`` class).
 """
 
 from __future__ import annotations
@@ -37,7 +37,7 @@ class Commander:
     """Command entry points (see the module docstring).
 
     It owns no flight state: each request reads and changes the :class:`Autopilot` it was
-    built for (``autopilot.commands``), through that class's public attributes.
+    built for, through that class's public attributes.
     """
 
     def __init__(self, autopilot: "Autopilot") -> None:

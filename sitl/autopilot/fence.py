@@ -172,6 +172,21 @@ class Fence:
             t &= ~TYPE_POLYGON
         return t
 
+    def _horizontal(self, north_m: float, east_m: float, home_ned_m: Vec3, t: int) -> list[tuple[float, Breach, str]]:
+        """The horizontal fences of FENCE_TYPE bits ``t`` at a point: (signed distance m, positive inside;
+        which fence; what limits it, "the fence" or "an exclusion zone"), the inclusion zones as one."""
+        out: list[tuple[float, Breach, str]] = []
+        if t & TYPE_CIRCLE:
+            out.append((self.params.get("FENCE_RADIUS") - math.hypot(north_m - home_ned_m[0], east_m - home_ned_m[1]),
+                        Breach.CIRCLE, "the fence"))
+        if t & TYPE_POLYGON:
+            inc = [z.signed_distance_m(north_m, east_m) for z in self.state.zones if z.inclusion]
+            if inc:
+                out.append((max(inc), Breach.POLYGON, "the fence"))
+            out += [(-z.signed_distance_m(north_m, east_m), Breach.POLYGON, "an exclusion zone")
+                    for z in self.state.zones if not z.inclusion]
+        return out
+
     def _margins(self, pos_ned_m: Vec3, home_ned_m: Vec3) -> dict[Breach, float]:
         """Signed distance (m, positive inside) to each present fence."""
         p = self.params
@@ -180,14 +195,8 @@ class Fence:
         out: dict[Breach, float] = {}
         if t & TYPE_ALT_MAX:
             out[Breach.ALT_MAX] = p.get("FENCE_ALT_MAX") - alt
-        if t & TYPE_CIRCLE:
-            out[Breach.CIRCLE] = p.get("FENCE_RADIUS") - math.hypot(pos_ned_m[0] - home_ned_m[0],
-                                                                    pos_ned_m[1] - home_ned_m[1])
-        if t & TYPE_POLYGON:
-            n, e = pos_ned_m[0], pos_ned_m[1]
-            inc = [z.signed_distance_m(n, e) for z in self.state.zones if z.inclusion]
-            exc = [-z.signed_distance_m(n, e) for z in self.state.zones if not z.inclusion]
-            out[Breach.POLYGON] = min(([max(inc)] if inc else []) + exc)
+        for margin, kind, _ in self._horizontal(pos_ned_m[0], pos_ned_m[1], home_ned_m, t):
+            out[kind] = min(out[kind], margin) if kind in out else margin
         if t & TYPE_ALT_MIN and self.state.floor_armed:
             out[Breach.ALT_MIN] = alt - p.get("FENCE_ALT_MIN")
         return out
@@ -196,18 +205,11 @@ class Fence:
         """A ground point's least signed distance (m, positive inside) to the horizontal fences FENCE_TYPE
         declares (the circle, the uploaded zones; FENCE_ENABLE aside), and what limits it: "the fence"
         or "an exclusion zone".  None: no horizontal fence is declared."""
-        t = self.present()
-        out: list[tuple[float, str]] = []
-        if t & TYPE_CIRCLE:
-            out.append((self.params.get("FENCE_RADIUS") - math.hypot(north_m - home_ned_m[0], east_m - home_ned_m[1]),
-                        "the fence"))
-        if t & TYPE_POLYGON:
-            inc = [z.signed_distance_m(north_m, east_m) for z in self.state.zones if z.inclusion]
-            if inc:
-                out.append((max(inc), "the fence"))
-            out += [(-z.signed_distance_m(north_m, east_m), "an exclusion zone")
-                    for z in self.state.zones if not z.inclusion]
-        return min(out) if out else None
+        fences = self._horizontal(north_m, east_m, home_ned_m, self.present())
+        if not fences:
+            return None
+        margin, _, what = min(fences, key=lambda f: f[0])
+        return margin, what
 
     def outside(self, pos_ned_m: Vec3, home_ned_m: Vec3) -> Breach:
         """The fences the position is outside of (ignoring FENCE_ENABLE)."""

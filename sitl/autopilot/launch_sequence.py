@@ -37,8 +37,8 @@ from sitl.physics.launch_physics import Refusal
 PARAMS = (
     ParamDef("LNCH_MIN_ALT", 10.0, 0.0, 1000.0, "m", "Lowest height above home a launch is allowed at"),
     ParamDef("LNCH_TIMEOUT", 2.0, 0.1, 60.0, "s", "The rocket must leave this long after ignition, or LNCH_FAIL_ACT"),
-    ParamDef("LNCH_FAIL_ACT", 0, 0, 3, "", "A launch that failed or was refused in a mission: 0 continue, "
-             "1 hold (LOITER), 2 RTL, 3 LAND", ptype=INT8),
+    ParamDef("LNCH_FAIL_ACT", 0, 0, 3, "", "After a launch that failed (no departure, stuck) or a mission's "
+             "refused launch: 0 carry on, 1 hold (LOITER), 2 RTL, 3 LAND", ptype=INT8),
 )
 
 #: LNCH_FAIL_ACT's values: the mode each one switches to (0: none, the mission goes on).

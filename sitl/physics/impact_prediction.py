@@ -179,16 +179,17 @@ def predict_impact(rocket: RocketState, launcher_vel_ned_mps: Vec3, wind_ned_mps
     if nominal is None:
         return None
     w, s, p = unc.wind_sd_mps, unc.speed_sd_frac, unc.pointing_sd_rad
-    pairs: list[tuple[tuple[float, float, float] | None, tuple[float, float, float] | None]] = []
-    for dn, de in ((w, 0.0), (0.0, w)):
-        if w > 0.0:
-            pairs.append(tuple(land(rocket, (wind_ned_mps[0] + k * dn, wind_ned_mps[1] + k * de, wind_ned_mps[2]))
-                               for k in (1.0, -1.0)))  # type: ignore[arg-type]  # a pair built by a generator
-    for err in ((s, 0.0, 0.0), (0.0, p, 0.0), (0.0, 0.0, p)):
-        if any(err):
-            pairs.append(tuple(land(aim(rocket, launcher_vel_ned_mps,
-                                        LaunchError(1.0 + k * err[0], k * err[1], k * err[2])), wind_ned_mps)
-                               for k in (1.0, -1.0)))  # type: ignore[arg-type]  # a pair built by a generator
+    wn, we, wd = wind_ned_mps
+
+    def in_wind(k: float, dn: float, de: float) -> tuple[float, float, float] | None:
+        return land(rocket, (wn + k * dn, we + k * de, wd))
+
+    def leaving(k: float, ds: float, dp: float, dy: float) -> tuple[float, float, float] | None:
+        return land(aim(rocket, launcher_vel_ned_mps, LaunchError(1.0 + k * ds, k * dp, k * dy)), wind_ned_mps)
+
+    # The ±1σ pair of each input with a spread: two winds, then the speed, the pitch and the yaw.
+    pairs = [(in_wind(1.0, *d), in_wind(-1.0, *d)) for d in ((w, 0.0), (0.0, w)) if w > 0.0]
+    pairs += [(leaving(1.0, *e), leaving(-1.0, *e)) for e in ((s, 0.0, 0.0), (0.0, p, 0.0), (0.0, 0.0, p)) if any(e)]
     n0, e0, tof = nominal
     mean_n, mean_e = n0, e0
     cnn = cne = cee = 0.0

@@ -290,7 +290,8 @@ class LaunchPort:
         return self._sim.rocket
 
     def predict_impact(self) -> "ImpactPrediction | None":
-        """Where a rocket fired now at LNCH_VEL would land (None: no rocket, or no prediction for it)."""
+        """Where a rocket fired now would land, at ``LNCH_VEL`` or by its motor (None: no rocket, or no
+        prediction for it)."""
         return self._sim.predict_impact()
 
     @property

@@ -342,10 +342,8 @@ class Simulation:
             refusal = check_launch(speed, settings, self.state, self.rocket_loaded,  # type: ignore[arg-type]  # a Refusal of the settings set refusal: here it is LaunchSettings
                                    self.armed, self.vehicle)
         ap = self.autopilot
-        range_check = ap is not None and self.launcher.params.get_int("LNCH_RANGE_CHK") == 1
-        predict = refusal is None and (range_check or self.predict_launches or self.vehicle.rocket.motor is None)
-        prediction = self.predict_impact(speed, settings) if predict else None  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
-        if refusal is None and ap is not None and range_check:
+        prediction = self._launch_prediction(speed, settings) if refusal is None else None  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
+        if refusal is None and ap is not None and self.range_check_on:
             refusal = range_safety.refusal(prediction, self.world.wind_ned_mps, ap.fence, ap.home_ned,
                                            self.launcher.params)
         if refusal is not None:
@@ -357,14 +355,26 @@ class Simulation:
         fault = self.faults.draw()
         if self.autopilot is not None:
             self.autopilot.ignition(self.t_us)
-        if fault.kind == "misfire":
+        if fault.kind in ("misfire", "hang_fire"):
+            # The launcher's break-wire does not break: the same report either way, for now.
             self.events.status("Launcher: ignition, but the rocket did not leave (no break-wire)", Severity.CRITICAL)
-            return LaunchOutcome(True, None, None, fault.describe())
-        if fault.kind == "hang_fire":
+            if fault.kind == "misfire":
+                return LaunchOutcome(True, None, None, fault.describe())
             self._hang_fire = (self.t_us + int(round(fault.delay_s * 1e6)), speed, settings, fault)  # type: ignore[assignment]  # no refusal: settings is LaunchSettings
-            self.events.status("Launcher: ignition, but the rocket did not leave (no break-wire)", Severity.CRITICAL)
-            return LaunchOutcome(True, None, None, "hang-fire")
+            return LaunchOutcome(True, None, None, "hang-fire")   # its delay is not known at ignition
         return self._separate(speed, settings, fault, prediction)  # type: ignore[arg-type]  # no refusal: settings is LaunchSettings
+
+    @property
+    def range_check_on(self) -> bool:
+        """Range safety checks each launch (``LNCH_RANGE_CHK`` 1, with an autopilot and its fence)."""
+        return self.autopilot is not None and self.launcher.params.get_int("LNCH_RANGE_CHK") == 1
+
+    def _launch_prediction(self, speed: float | None, settings: LaunchSettings) -> ImpactPrediction | None:
+        """The prediction a launch's report keeps: always for a ballistic rocket (0.2 ms); for a motor-driven
+        one (90 ms) when range safety needs it or :attr:`predict_launches` asks."""
+        if self.range_check_on or self.predict_launches or self.vehicle.rocket.motor is None:
+            return self.predict_impact(speed, settings)
+        return None
 
     def predict_impact(self, speed_mps: float | None = None,
                        settings: LaunchSettings | None = None) -> ImpactPrediction | None:
@@ -437,16 +447,14 @@ class Simulation:
         self.rocket_loaded = False
         self.model = QuadModel.create(self.vehicle, rocket_loaded=False)
         self.state = sep.quad
-        self.rocket = sep.rocket if fault.kind != "cato" else None
+        # No rocket flies yet from the tube (it leaves at the exit, _rocket_exit), nor ever from a CATO.
+        self.rocket = None if fault.kind == "cato" or sep.tube_exit_us else sep.rocket
         self._rocket_t_us = self.t_us
         # A motor-driven rocket: in the tube until its exit, then under thrust (see _rocket_exit).
         self._rocket_body = motor_faults.flight_body(vehicle, fault) if sep.tube_exit_us else None
         self._ignition_us = self.t_us
         self._tube_exit_us = self.t_us + sep.tube_exit_us if sep.tube_exit_us else None
         self._tube_exit_speed = sep.tube_exit_speed_mps
-        if self._tube_exit_us is not None or fault.kind == "cato":
-            self.rocket = None
-            self._tube_exit_us = None if fault.kind == "cato" else self._tube_exit_us
         self._monitor_due_us = self.t_us
         self._recoil = sep.recoil
         self._recoil_start_us = self.t_us
@@ -725,7 +733,7 @@ class Simulation:
                            Severity.CRITICAL)
         if self.autopilot is not None:
             self.autopilot.ignition(self.t_us)
-        self._separate(speed, settings, fault, self.predict_impact(speed, settings))
+        self._separate(speed, settings, fault, self._launch_prediction(speed, settings))
 
     # -- quiet flight (sitl.runtime.quiet): the state its C loop reads and hands back ------------
     def launch_forces_active(self) -> bool:
